@@ -2,7 +2,8 @@
 ``python -m mypy.stubtest ozomapf._core``. Tiles are ``(x, y)``: x = column, y = row, origin
 top-left."""
 
-from typing import Any, final
+from collections.abc import Sequence
+from typing import Any, Protocol, final
 
 _XY = tuple[int, int]
 
@@ -13,6 +14,7 @@ __all__ = [
     "Instance",
     "Plan",
     "PlanCosts",
+    "ProgramView",
     "SolveOutcome",
     "Violation",
     "__version__",
@@ -37,6 +39,7 @@ __all__ = [
     "run_experiment",
     "sample_show",
     "simulate_show",
+    "simulate_show_controlled",
     "solve",
     "solve_rotations",
     "validate",
@@ -236,6 +239,26 @@ def run_experiment(
     seed: int = 0,
     runs: int = 32,
     threads: int = 0,
+) -> str: ...
+
+# controlled.rs (robots driven by Python controllers: the .py form of a program in the twin)
+@final
+class ProgramView:
+    def surface_color(self) -> str: ...
+    def way_available(self, direction: str) -> bool: ...
+    def set_line_follow_speed(self, speed_mm_s: float) -> None: ...
+    def choose_direction(self, direction: str) -> None: ...
+
+class _Controller(Protocol):
+    def step(self, view: ProgramView, /) -> tuple[Any, ...]: ...
+
+def simulate_show_controlled(
+    show_json: str,
+    controllers: Sequence[_Controller],
+    noise_toml: str | None = None,
+    seed: int = 0,
+    run_index: int = 0,
+    record_trace: bool = False,
 ) -> str: ...
 
 # program.rs (robot programs, docs/programs.md; rotation-aware planning)

@@ -100,7 +100,7 @@ impl Interpreter {
     }
 
     /// Runs blocks until one needs time, and returns it.
-    pub fn step(&mut self, robot: &mut impl Robot) -> Action {
+    pub fn step<R: Robot + ?Sized>(&mut self, robot: &mut R) -> Action {
         if let Some(action) = &self.ended {
             return action.clone();
         }
@@ -184,7 +184,7 @@ impl Interpreter {
     }
 }
 
-fn holds(test: &Test, variables: &[Option<Color>], robot: &mut impl Robot) -> bool {
+fn holds(test: &Test, variables: &[Option<Color>], robot: &mut (impl Robot + ?Sized)) -> bool {
     match test {
         Test::Color { source, op, color } => {
             let value = match source {

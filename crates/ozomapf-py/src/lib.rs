@@ -4,6 +4,7 @@
 
 use pyo3::prelude::*;
 
+pub mod controlled;
 pub mod desync;
 pub mod errors;
 pub mod formats;
@@ -19,6 +20,7 @@ pub use model::{PyAgent, PyInstance, PyPlan};
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", ozomapf_core::VERSION)?;
+    controlled::register(m)?;
     desync::register(m)?;
     errors::register(m)?;
     model::register(m)?;

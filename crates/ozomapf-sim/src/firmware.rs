@@ -156,7 +156,7 @@ pub fn control(robot: &mut SimRobot, params: &RobotParams, cfg: &NoiseConfig, t_
         fw.done = false;
         let mut io =
             ProgramIo { reading: &reading, firmware: fw, noise: &mut robot.noise, cfg, layout: &params.sensors };
-        let action = robot.interpreter.step(&mut io);
+        let action = robot.controller.step(&mut io);
         let fw = &mut robot.firmware;
         fw.activity = match action {
             Action::FollowLineToIntersection => Activity::Follow { started: false, leaving: false },

@@ -9,12 +9,13 @@
 //! Files, one concept each: [`rng`] (seeded streams), [`classify`] (RGB to the eight colours),
 //! [`shapes`] (point-in-shape geometry), [`surface`] ("what is drawn at p at t": [`World`],
 //! [`ShowWorld`]), [`drive`] (differential drive), [`sensors`], [`robot`] (parameters, state,
-//! the program's view), [`firmware`] (line following, intersections, U-turn code), [`noise`],
+//! the program's view), [`controller`] (what decides a robot's actions), [`firmware`] (line following, intersections, U-turn code), [`noise`],
 //! [`collision`], [`outcome`] (the referee), [`trace`] (replay), [`runner`] ([`simulate`],
 //! [`run_many`]).
 
 pub mod classify;
 pub mod collision;
+pub mod controller;
 pub mod desync;
 pub mod drive;
 pub mod firmware;
@@ -29,10 +30,14 @@ pub mod shapes;
 pub mod surface;
 pub mod trace;
 
+pub use controller::{Controller, DetachedIo};
 pub use noise::NoiseConfig;
 pub use outcome::{FailureClass, JudgeParams, Outcome};
 pub use robot::RobotParams;
-pub use runner::{run_many, run_many_with, simulate, simulate_in, simulate_programs, FinalPose, RunResult, SimOptions};
+pub use runner::{
+    run_many, run_many_with, simulate, simulate_controlled, simulate_in, simulate_programs, FinalPose, RunResult,
+    SimOptions,
+};
 pub use sensors::SensorLayout;
 pub use surface::{Drawn, ShowState, ShowWorld, World};
 pub use trace::Trace;

@@ -19,6 +19,7 @@
 //! next block runs. Rotations are then on the tile centre, and the next move starts on the line.
 
 use crate::collision::Contacts;
+use crate::controller::Controller;
 use crate::drive::{integrate, Pose, Wheels};
 use crate::firmware::{after_motion, control, Activity, Firmware};
 use crate::noise::{NoiseConfig, RobotNoise};
@@ -216,14 +217,26 @@ pub fn simulate_printed(
     noise: &NoiseConfig,
     opts: &PrintedOptions,
 ) -> PrintedRun {
+    let controllers: Vec<Box<dyn Controller>> =
+        programs.iter().map(|p| Box::new(Interpreter::new(p)) as Box<dyn Controller>).collect();
+    simulate_printed_controlled(instance, controllers, noise, opts)
+}
+
+/// [`simulate_printed`] with robot i's actions from `controllers[i]` (see [`crate::controller`]).
+pub fn simulate_printed_controlled<'c>(
+    instance: &Instance,
+    controllers: Vec<Box<dyn Controller + 'c>>,
+    noise: &NoiseConfig,
+    opts: &PrintedOptions,
+) -> PrintedRun {
     let world = PrintedWorld::new(instance, &opts.style);
     let params = &opts.sim.robot;
     let dt = params.dt_s.max(1e-4);
-    let n = instance.agents.len().min(programs.len());
+    let n = instance.agents.len().min(controllers.len());
     let carry_mm = params.sensors.line_forward_mm + opts.style.line_mm / 2.0;
     let mut poses = Vec::with_capacity(n);
     let mut robots = Vec::with_capacity(n);
-    for (i, a) in instance.agents.iter().take(n).enumerate() {
+    for ((i, a), controller) in instance.agents.iter().take(n).enumerate().zip(controllers) {
         let rn = RobotNoise::new(noise, opts.sim.seed, opts.sim.run_index, i as u64);
         let at = centre_mm(a.start, opts.style.pitch_mm);
         let heading = heading_rad(opts.headings.get(i).copied().unwrap_or(Dir::Right));
@@ -235,7 +248,7 @@ pub fn simulate_printed(
         robots.push(SimRobot {
             wheels: Wheels::default(),
             firmware: Firmware::new(params),
-            interpreter: Interpreter::new(&programs[i]),
+            controller,
             start_at_s: rn.start_delay_s,
             noise: rn,
             reading: Reading { line_mask: 0, color: Color::White, owner_line: None, owner_color: None },

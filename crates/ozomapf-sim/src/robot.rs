@@ -1,12 +1,14 @@
 //! The simulated Ozobot Evo: its parameters ([`RobotParams`]) and its state (pose, wheels,
-//! firmware, program), and the bridge through which its program reads the sensors
+//! firmware, controller), and the bridge through which its program reads the sensors
 //! ([`ProgramIo`], the interpreter's [`Robot`]).
 
+use crate::controller::Controller;
 use crate::drive::Wheels;
 use crate::firmware::Firmware;
-use crate::noise::{NoiseConfig, RobotNoise};
+use crate::noise::{ColorNoise, NoiseConfig, RobotNoise};
+use crate::rng::Rng;
 use crate::sensors::{Reading, SensorLayout};
-use ozomapf_program::{Color, Direction, Interpreter, Robot};
+use ozomapf_program::{Color, Direction, Robot};
 use serde::{Deserialize, Serialize};
 
 /// The robot's body, drive, sensors and firmware constants. Defaults: the Evo's wheel track
@@ -64,10 +66,11 @@ impl Default for RobotParams {
 }
 
 /// One simulated robot.
-pub struct SimRobot {
+pub struct SimRobot<'c> {
     pub wheels: Wheels,
     pub firmware: Firmware,
-    pub interpreter: Interpreter,
+    /// What decides its actions: the interpreter of its program, or another [`Controller`].
+    pub controller: Box<dyn Controller + 'c>,
     pub noise: RobotNoise,
     /// The program starts at this time (the run's start plus the start noise).
     pub start_at_s: f64,
@@ -86,26 +89,34 @@ pub struct ProgramIo<'a> {
     pub layout: &'a SensorLayout,
 }
 
+/// The colour the program reads when the sensor sees `seen`: with the colour noise on, one of
+/// the seven other colours (uniformly) with probability `misread_p`, drawn from `rng`.
+pub(crate) fn read_color(seen: Color, rng: &mut Rng, noise: &ColorNoise) -> Color {
+    if noise.enabled && rng.chance(noise.misread_p) {
+        let own = Color::ALL.iter().position(|x| *x == seen).unwrap_or(0);
+        let k = rng.below(Color::ALL.len() - 1);
+        return Color::ALL[if k >= own { k + 1 } else { k }];
+    }
+    seen
+}
+
+/// Whether the line sensors' `mask` shows a way in `direction`.
+pub(crate) fn way_in(layout: &SensorLayout, mask: u16, direction: Direction) -> bool {
+    match direction {
+        Direction::Forward => layout.centre_on(mask),
+        Direction::Left => layout.side_on(mask, true),
+        Direction::Right => layout.side_on(mask, false),
+        Direction::Backward => mask != 0,
+    }
+}
+
 impl Robot for ProgramIo<'_> {
     fn surface_color(&mut self) -> Color {
-        let c = self.reading.color;
-        if self.cfg.color.enabled && self.noise.color_rng.chance(self.cfg.color.misread_p) {
-            // One of the seven other colours, uniformly.
-            let own = Color::ALL.iter().position(|x| *x == c).unwrap_or(0);
-            let k = self.noise.color_rng.below(Color::ALL.len() - 1);
-            return Color::ALL[if k >= own { k + 1 } else { k }];
-        }
-        c
+        read_color(self.reading.color, &mut self.noise.color_rng, &self.cfg.color)
     }
 
     fn way_available(&mut self, direction: Direction) -> bool {
-        let m = self.reading.line_mask;
-        match direction {
-            Direction::Forward => self.layout.centre_on(m),
-            Direction::Left => self.layout.side_on(m, true),
-            Direction::Right => self.layout.side_on(m, false),
-            Direction::Backward => m != 0,
-        }
+        way_in(self.layout, self.reading.line_mask, direction)
     }
 
     fn set_line_follow_speed(&mut self, speed_mm_s: f64) {

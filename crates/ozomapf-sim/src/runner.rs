@@ -7,6 +7,7 @@
 //! looks every `observe_dt_s`; the trace records every `trace_dt_s`.
 
 use crate::collision::Contacts;
+use crate::controller::Controller;
 use crate::drive::{integrate, Pose, Wheels};
 use crate::firmware::{after_motion, control, Firmware};
 use crate::noise::{NoiseConfig, RobotNoise};
@@ -106,9 +107,24 @@ pub fn simulate_in<W: World>(
     noise: &NoiseConfig,
     opts: &SimOptions,
 ) -> RunResult {
+    let controllers: Vec<Box<dyn Controller>> =
+        programs.iter().map(|p| Box::new(Interpreter::new(p)) as Box<dyn Controller>).collect();
+    simulate_controlled(world, show, controllers, noise, opts)
+}
+
+/// One run where robot i's actions come from `controllers[i]` (see [`crate::controller`]): the
+/// interpreter of a program, or a program outside Rust. [`simulate_in`] is this with an
+/// interpreter per robot.
+pub fn simulate_controlled<'c, W: World>(
+    world: &W,
+    show: &Show,
+    controllers: Vec<Box<dyn Controller + 'c>>,
+    noise: &NoiseConfig,
+    opts: &SimOptions,
+) -> RunResult {
     let params = &opts.robot;
     let dt = params.dt_s.max(1e-4);
-    let n = show.agents.len().min(programs.len());
+    let n = show.agents.len().min(controllers.len());
     let flash_start = show.timeline.flash.as_ref().map_or(0.0, |f| f.start_s.min(0.0));
     let t0 = opts.start_s.unwrap_or(flash_start - 0.05);
     let t_stop = show.timeline.t_end_s + opts.judge.settle_s;
@@ -116,7 +132,7 @@ pub fn simulate_in<W: World>(
 
     let mut poses = Vec::with_capacity(n);
     let mut robots = Vec::with_capacity(n);
-    for (i, a) in show.agents.iter().take(n).enumerate() {
+    for ((i, a), controller) in show.agents.iter().take(n).enumerate().zip(controllers) {
         let rn = RobotNoise::new(noise, opts.seed, opts.run_index, i as u64);
         let first = a.path.iter().find(|p| p.s0() <= 0.0 && p.s1() >= 0.0).or(a.path.first());
         let (at, heading) = first.map_or(([0.0, 0.0], 0.0), |p| (p.point_at(0.0), p.heading_deg_at(0.0)));
@@ -128,7 +144,7 @@ pub fn simulate_in<W: World>(
         robots.push(SimRobot {
             wheels: Wheels::default(),
             firmware: Firmware::new(params),
-            interpreter: Interpreter::new(programs[i]),
+            controller,
             start_at_s: t0 + rn.start_delay_s,
             noise: rn,
             reading: Reading { line_mask: 0, color: Color::White, owner_line: None, owner_color: None },

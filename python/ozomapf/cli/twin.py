@@ -83,7 +83,12 @@ def _add_sim_options(p: argparse.ArgumentParser) -> argparse._ArgumentGroup:
         default="default",
         help="noise preset (off, default) or a TOML file of noise sources (docs/twin.md)",
     )
-    g.add_argument("--program", metavar="FILE", help="an .ozocode program for every robot (default: reflex)")
+    g.add_argument(
+        "--program",
+        metavar="FILE",
+        help="a program for every robot: an .ozocode file, or its Python form for ozobot-evo (run through "
+        "the twin's stand-in of that API) (default: the reflex program)",
+    )
     return g
 
 
@@ -120,7 +125,7 @@ def _program(args: argparse.Namespace) -> str | None:
     except OSError as e:
         raise CliError(f"{args.program}: {e.strerror or e}") from None
     except UnicodeDecodeError:
-        raise CliError(f"{args.program}: not a text file (an .ozocode file is XML)") from None
+        raise CliError(f"{args.program}: not a text file (a program is an .ozocode XML file or Python)") from None
 
 
 def _sim_error(e: Exception) -> CliError:
@@ -190,6 +195,7 @@ def run_simulate(args: argparse.Namespace) -> int:
             seed=args.seed,
             run_index=args.run_index,
             trace=args.replay or args.json is not None or args.video is not None,
+            program_name=args.program or "program",
         )
     except (twin.TwinUnavailable, ValueError) as e:
         raise _sim_error(e) from None

@@ -14,9 +14,10 @@ from typing import Any
 
 from .. import __version__
 from .binding import function
+from .evo_standin import EvoProgram
 from .noise import NoiseSpec
 from .plans import PlanSpec
-from .run import Failure, parse_outcome
+from .run import Failure, is_python_program, parse_outcome
 from .tables import Row
 
 #: ``progress(plan, plan_number, plans, runs_done, runs)``: called when a plan starts, after each
@@ -86,10 +87,13 @@ def run_plan(
     noise: NoiseSpec,
     program_ozocode: str | None,
     threads: int,
+    program_name: str = "program",
 ) -> list[Failure | None]:
     """The failures of ``runs`` runs (run indices ``0..runs``) of one plan, in run order."""
     if plan.no_plan is not None or runs == 0:
         return []
+    if program_ozocode is not None and is_python_program(program_ozocode):
+        return run_python_program(plan, runs=runs, seed=seed, noise=noise, program=program_ozocode, name=program_name)
     text: str = function("run_experiment")(plan.show_json, program_ozocode, noise.toml, seed, runs, threads)
     outcomes = json.loads(text)
     if not isinstance(outcomes, list) or len(outcomes) != runs:
@@ -109,12 +113,17 @@ def run_plan_each(
     program_ozocode: str | None,
     threads: int,
     on_run: Callable[[int], None],
+    program_name: str = "program",
 ) -> list[Failure | None]:
     """:func:`run_plan` one run at a time (``simulate_show`` with each run index, on a pool of
     ``threads`` threads: the binding releases the GIL), calling ``on_run(done)`` after each run.
     The same failures as :func:`run_plan`: run ``i`` is seeded by ``(seed, i)`` either way."""
     if plan.no_plan is not None or runs == 0:
         return []
+    if program_ozocode is not None and is_python_program(program_ozocode):
+        return run_python_program(
+            plan, runs=runs, seed=seed, noise=noise, program=program_ozocode, on_run=on_run, name=program_name
+        )
     simulate_show = function("simulate_show")
     out: list[Failure | None] = [None] * runs
 
@@ -131,6 +140,29 @@ def run_plan_each(
             on_run(done)
     finally:
         pool.shutdown(wait=True, cancel_futures=True)
+    return out
+
+
+def run_python_program(
+    plan: PlanSpec,
+    *,
+    runs: int,
+    seed: int,
+    noise: NoiseSpec,
+    program: str,
+    on_run: Callable[[int], None] | None = None,
+    name: str = "program",
+) -> list[Failure | None]:
+    """:func:`run_plan` for a program in its Python form: the runs one after the other in this
+    thread (the program is Python code the twin calls back), each seeded like the others."""
+    simulate_show = function("simulate_show_controlled")
+    out: list[Failure | None] = []
+    for i in range(runs):
+        controllers = [EvoProgram(program, name) for _ in plan.robot_names]
+        text: str = simulate_show(plan.show_json, controllers, noise.toml, seed, i, False)
+        out.append(parse_outcome(json.loads(text), plan.robot_names))
+        if on_run is not None:
+            on_run(i + 1)
     return out
 
 
@@ -159,7 +191,13 @@ def run_experiment(
         t0 = time.monotonic()
         if progress is None:
             failures = run_plan(
-                plan, runs=runs, seed=seed, noise=noise, program_ozocode=program_ozocode, threads=n_threads
+                plan,
+                runs=runs,
+                seed=seed,
+                noise=noise,
+                program_ozocode=program_ozocode,
+                threads=n_threads,
+                program_name=program_label or "program",
             )
         else:
 
@@ -175,6 +213,7 @@ def run_experiment(
                 program_ozocode=program_ozocode,
                 threads=n_threads,
                 on_run=on_run,
+                program_name=program_label or "program",
             )
         results.append(PlanResult(plan, failures, time.monotonic() - t0))
         if progress is not None:

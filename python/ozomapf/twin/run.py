@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .binding import function
+from .evo_standin import EvoProgram
 from .noise import NoiseSpec, resolve_noise
 
 CLASS_NAMES: dict[str, str] = {
@@ -123,11 +124,25 @@ def simulate(
     seed: int = 0,
     run_index: int = 0,
     trace: bool = False,
+    program_name: str = "program",
 ) -> RunResult:
     """One run of ``show_json`` (a compiled show) with ``program`` (the text of an ``.ozocode``
-    file; ``None``: the paper's reflex program) on every robot, with ``noise`` (a preset name,
-    a TOML file's path or a :class:`NoiseSpec`), seeded by ``seed`` and ``run_index``. With
-    ``trace`` the result carries the replay."""
+    file, or of the program's Python form for Ozobot's ``ozobot-evo`` API, run through the
+    stand-in of :mod:`.evo_standin`; ``None``: the paper's reflex program) on every robot, with
+    ``noise`` (a preset name, a TOML file's path or a :class:`NoiseSpec`), seeded by ``seed``
+    and ``run_index``. With ``trace`` the result carries the replay. ``program_name`` names the
+    program in errors."""
     spec = noise if isinstance(noise, NoiseSpec) else resolve_noise(noise)
-    text: str = function("simulate_show")(show_json, program, spec.toml, seed, run_index, trace)
-    return parse_result(text, robot_names(json.loads(show_json)))
+    names = robot_names(json.loads(show_json))
+    if program is not None and is_python_program(program):
+        controllers = [EvoProgram(program, program_name) for _ in names]
+        text: str = function("simulate_show_controlled")(show_json, controllers, spec.toml, seed, run_index, trace)
+    else:
+        text = function("simulate_show")(show_json, program, spec.toml, seed, run_index, trace)
+    return parse_result(text, names)
+
+
+def is_python_program(text: str) -> bool:
+    """Whether a program's text is the Python form (an ``.ozocode`` file is XML: it starts with
+    ``<``)."""
+    return not text.lstrip("\ufeff \t\r\n").startswith("<")

@@ -5,7 +5,7 @@
 //! ```toml
 //! [speed]                 # per-robot speed bias and jitter
 //! enabled = true
-//! bias_sd = 0.03          # sd of the robot's speed factor (3 %), drawn once per run
+//! bias_sd = 0.01          # sd of the robot's speed factor (1 %), drawn once per run
 //! jitter_sd = 0.03        # sd of a piecewise-constant extra factor
 //! jitter_period_s = 0.25  # how long each jitter value holds
 //! ```
@@ -97,7 +97,7 @@ pub struct NoiseConfig {
 
 impl Default for SpeedNoise {
     fn default() -> Self {
-        SpeedNoise { enabled: true, bias_sd: 0.03, jitter_sd: 0.03, jitter_period_s: 0.25 }
+        SpeedNoise { enabled: true, bias_sd: 0.01, jitter_sd: 0.03, jitter_period_s: 0.25 }
     }
 }
 impl Default for CurveNoise {
@@ -171,7 +171,7 @@ impl NoiseConfig {
         n
     }
 
-    /// Every source on at plausible strengths (docs/twin.md): speed bias 3 % and jitter 3 %
+    /// Every source on at plausible strengths (docs/twin.md): speed bias 1 % and jitter 3 %
     /// (0.25 s), 10 % slower on 26 mm arcs, colour misreads 0.2 %, missed intersections 0.5 %,
     /// U-turn codes skipped 3 % and doubled 2 %, start spread 0.1 s, placement 1 mm and 2 deg.
     pub fn default_noise() -> NoiseConfig {

@@ -88,3 +88,25 @@ def test_cli_solve_option_errors() -> None:
     assert run_cli("solve", instance, "--k-robust", "-1").code == 2
     both = run_cli("solve", instance, "--rotations", "--k-robust", "1")
     assert both.code == 2 and "--rotations takes none of" in both.err
+
+
+@pytest.mark.parametrize("semantics", ["standard", "m2u"])
+def test_the_python_api_takes_the_solver_options(semantics: str) -> None:
+    inst = ozomapf.load_instance(DATA / "5x3_3a_ordering.ozomap")
+    best = _core.optimal_cost_brute_force(inst, semantics, 2_000_000)
+    assert isinstance(best, int)
+    opt = ozomapf.solve(inst, semantics, 30.0)
+    sub = ozomapf.solve(inst, semantics, 30.0, suboptimality=2.0)
+    ms = ozomapf.solve(inst, semantics, 30.0, objective="makespan")
+    robust = ozomapf.solve(inst, semantics, 30.0, k_robust=1)
+    for r in (opt, sub, ms, robust):
+        assert r.plan is not None
+        assert ozomapf.validate(inst, r.plan, semantics=semantics).ok
+    assert opt.cost == best
+    assert sub.cost is not None and best <= sub.cost <= 2.0 * sub.stats["lower_bound"]
+    assert (
+        ozomapf.validate(inst, ms.plan, semantics=semantics).makespan
+        <= ozomapf.validate(inst, opt.plan, semantics=semantics).makespan
+    )
+    assert ozomapf.validate(inst, robust.plan, semantics=semantics, k_robust=1).ok
+    assert robust.cost is not None and robust.cost >= best

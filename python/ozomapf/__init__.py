@@ -194,16 +194,32 @@ def solve(
     semantics: str = "standard",
     time_limit: float | None = None,
     seed: int = 0,
+    *,
+    suboptimality: float = 1.0,
+    objective: str = "soc",
+    k_robust: int = 0,
 ) -> SolveResult:
     """Solves ``instance`` optimally (minimum sum of costs) under ``semantics`` (``standard``:
     following and rotations allowed, swaps not; ``m2u``: move only into tiles that were empty at
     the previous step), within ``time_limit`` seconds (``None``: none).
 
+    Options (docs/solvers.md): ``suboptimality`` W > 1 gives a bounded-suboptimal plan (cost at
+    most W times the lower bound in ``stats["lower_bound"]``); ``objective`` ``"makespan"``
+    minimises the makespan instead; ``k_robust`` K > 0 keeps every vertex free for K steps after
+    an agent left it (Atzmon et al. 2018; check with ``validate(..., k_robust=K)``).
+
     The solver runs in a worker thread so that Ctrl-C interrupts a long solve.
     """
     if semantics not in SEMANTICS:
         raise ValueError(f"unknown semantics {semantics!r} (expected standard or m2u)")
-    return run_solver(lambda: _core.solve(instance, semantics, time_limit, seed), instance, semantics, time_limit)
+
+    def call() -> _core.SolveOutcome:
+        return _core.solve(
+            instance, semantics, time_limit, seed, suboptimality=suboptimality, objective=objective, k_robust=k_robust
+        )
+
+    named = "makespan" if objective == "makespan" else "sum-of-costs"
+    return run_solver(call, instance, semantics, time_limit, named)
 
 
 def run_solver(

@@ -120,8 +120,16 @@ def solve_instance(
     k_robust: int = 0,
 ) -> ozomapf.SolveResult:
     """:func:`ozomapf.solve` with the solver options (in a worker thread, so Ctrl-C interrupts it)."""
-    if solver == "cbs" and suboptimality == 1.0 and objective == "soc" and k_robust == 0:
-        return ozomapf.solve(instance, semantics=semantics, time_limit=time_limit, seed=seed)
+    if solver == "cbs":
+        return ozomapf.solve(
+            instance,
+            semantics=semantics,
+            time_limit=time_limit,
+            seed=seed,
+            suboptimality=suboptimality,
+            objective=objective,
+            k_robust=k_robust,
+        )
     heuristic, targets = SOLVERS[solver]
     return ozomapf.run_solver(
         lambda: _core.solve(

@@ -29,6 +29,19 @@
 //! sum is at least the weighted cover; likewise each cardinal conflict forces one of its agents
 //! to a longer path (CG). A child's f is at least its parent's. So the first conflict-free node
 //! popped is optimal, and the f of the node popped last is a lower bound on the optimal cost.
+//!
+//! Motion models: the search runs over the states of a [`StateGraph`] (the plain grid, or
+//! (tile, heading) states for rotation-aware planning, [`crate::rotation`]), with constraints,
+//! conflicts and the conflict-avoidance table on vertices. Nodes keep each path as its vertices
+//! (what conflicts and constraints are about) and, unless the model is the plain grid, as its
+//! states. Everything above carries over unchanged: the splits are sound because they are about
+//! vertices and times only (a valid plan, whatever its states, obeys one child's constraint);
+//! the MDD test of cardinality is exact on the projection of the MDD's states (see
+//! [`crate::mdd`]); target reasoning is about the time an agent rests on its goal vertex, which
+//! does not depend on its heading (turning on the goal is staying on it); the CG/WDG bounds
+//! follow from the low level being optimal over states. Reasoning that needs grid geometry
+//! (rectangle reasoning: shortest paths Manhattan-optimal) must check
+//! `Shared::states.is_grid()`.
 
 use crate::avoidance::AvoidanceTable;
 use crate::conflicts::{Conflict, ConflictFinder};
@@ -40,6 +53,7 @@ use crate::low_level::{LowLevel, Query, Search};
 use crate::mdd::Mdd;
 use crate::open::{Open, OpenEntry};
 use crate::outcome::{NoPlanReason, SolveOptions, SolveOutcome, SolveStats};
+use crate::state_graph::{StateGraph, StateId};
 use crate::vertex_cover::{min_vertex_cover, min_weighted_vertex_cover};
 use ozomapf_core::{AgentPath, Instance, Plan, Semantics, SolverInfo, VertexId};
 use std::rc::Rc;
@@ -58,9 +72,14 @@ const PAIR_NODE_LIMIT: u64 = 64;
 struct Shared<'a> {
     instance: &'a Instance,
     semantics: Semantics,
+    /// The tile graph (vertices and their neighbours).
     graph: Graph,
+    /// The motion model the low level and the MDDs search over.
+    states: StateGraph,
     heur: Heuristics,
     starts: Vec<VertexId>,
+    /// Per agent, the states it may start in (its start vertex on the plain grid).
+    start_states: Vec<Vec<StateId>>,
     goals: Vec<VertexId>,
     deadline: Option<Instant>,
 }
@@ -155,7 +174,10 @@ impl Default for CbsConfig {
 /// A path a node plans for one agent, with its MDD once built.
 struct Replanned {
     agent: usize,
+    /// The vertices of the path.
     path: Path,
+    /// Its states, unless the motion model is the plain grid (where they are the vertices).
+    states: Option<Path>,
     mdd: Option<Rc<Mdd>>,
 }
 
@@ -190,6 +212,7 @@ enum Cardinality {
 /// How a (sub-)search ended.
 enum Ended {
     Solved {
+        /// The paths as states (their vertices on the plain grid).
         paths: Vec<Path>,
         cost: u64,
     },
@@ -231,44 +254,85 @@ struct Cbs<'s, 'a> {
 /// Solves `instance` optimally (sum-of-costs) with CBS. See [`crate::solve`].
 pub fn solve(instance: &Instance, opts: &SolveOptions, config: &CbsConfig) -> SolveOutcome {
     let started = Instant::now();
-    let deadline = opts.time_limit.and_then(|d| started.checked_add(d));
-    let mut stats = SolveStats::default();
     if let Err((agent, problem)) = instance.check() {
         return SolveOutcome::NoPlan {
             reason: NoPlanReason::Infeasible { agent, message: problem.to_string() },
-            stats,
+            stats: SolveStats::default(),
         };
     }
+    let grid = &instance.grid;
+    let starts = instance.agents.iter().map(|a| vec![grid.vertex(a.start).unwrap_or(0)]).collect();
+    let motion = Motion { states: StateGraph::grid(grid), starts };
+    match search_motion(instance, opts, config, started, motion) {
+        Searched::Solved { states, cost, stats } => {
+            let plan = make_plan(instance, opts.semantics, &states, config, opts.seed, &stats);
+            SolveOutcome::Solved { plan, cost, stats }
+        }
+        Searched::NoPlan(outcome) => outcome,
+    }
+}
+
+/// A motion model for [`search_motion`]: the state graph and each agent's start states.
+pub(crate) struct Motion {
+    pub states: StateGraph,
+    pub starts: Vec<Vec<StateId>>,
+}
+
+/// How [`search_motion`] ends: the optimal paths as states (written into a plan by the caller),
+/// or the outcome without a plan.
+pub(crate) enum Searched {
+    Solved { states: Vec<Path>, cost: u64, stats: SolveStats },
+    NoPlan(SolveOutcome),
+}
+
+/// CBS over the states of `motion` for a well-formed `instance` (`Instance::check` passed), the
+/// clock running since `started`.
+pub(crate) fn search_motion(
+    instance: &Instance,
+    opts: &SolveOptions,
+    config: &CbsConfig,
+    started: Instant,
+    motion: Motion,
+) -> Searched {
+    let deadline = opts.time_limit.and_then(|d| started.checked_add(d));
+    let mut stats = SolveStats::default();
     let grid = &instance.grid;
     let graph = Graph::new(grid);
     let vertex = |c| grid.vertex(c).unwrap_or(0); // check() put every start and goal on the grid
     let starts: Vec<VertexId> = instance.agents.iter().map(|a| vertex(a.start)).collect();
     let goals: Vec<VertexId> = instance.agents.iter().map(|a| vertex(a.goal)).collect();
-    let heur = Heuristics::new(&graph, &goals);
+    let Motion { states, starts: start_states } = motion;
+    let heur = Heuristics::new(&states, &goals);
     let mut sic = 0u64;
     for (i, a) in instance.agents.iter().enumerate() {
-        let d = heur.table(i)[starts[i] as usize];
+        let table = heur.table(i);
+        let d = start_states[i].iter().map(|&s| table[s as usize]).min().unwrap_or(u32::MAX);
         if d == u32::MAX {
             let message = format!("agent '{}' cannot reach its goal {} from its start {}", a.name, a.goal, a.start);
             stats.time_s = started.elapsed().as_secs_f64();
-            return SolveOutcome::NoPlan { reason: NoPlanReason::Infeasible { agent: i, message }, stats };
+            let reason = NoPlanReason::Infeasible { agent: i, message };
+            return Searched::NoPlan(SolveOutcome::NoPlan { reason, stats });
         }
         sic += d as u64;
     }
-    let sh = Shared { instance, semantics: opts.semantics, graph, heur, starts, goals, deadline };
+    let sh = Shared { instance, semantics: opts.semantics, graph, states, heur, starts, start_states, goals, deadline };
+    debug_assert!(
+        sh.instance.agents.len() == sh.starts.len()
+            && sh.start_states.iter().zip(&sh.starts).all(|(s, &v)| s.iter().all(|&s| sh.states.vertex_of(s) == v)),
+        "every start state stands on its agent's start vertex"
+    );
     let k = instance.agents.len();
     let mut cbs = Cbs::new(&sh, (0..k).collect(), vec![Vec::new(); k], config, None);
     cbs.stats.lower_bound = sic;
     let ended = cbs.run();
     let mut stats = cbs.stats();
     stats.time_s = started.elapsed().as_secs_f64();
-    match ended {
-        Ended::Solved { paths, cost } => {
+    let outcome = match ended {
+        Ended::Solved { paths: states, cost } => {
             if config.suboptimality <= 1.0 {
                 stats.lower_bound = cost;
             }
-            let plan = make_plan(&sh, &paths, config, opts.seed, &stats);
-            SolveOutcome::Solved { plan, cost, stats }
+            return Searched::Solved { states, cost, stats };
         }
         Ended::Exhausted { agent } => {
             let message = format!(
@@ -280,10 +344,11 @@ pub fn solve(instance: &Instance, opts: &SolveOptions, config: &CbsConfig) -> So
         Ended::TimeLimit | Ended::NodeLimit => {
             SolveOutcome::NoPlan { reason: NoPlanReason::TimeLimit { lower_bound: stats.lower_bound }, stats }
         }
-    }
+    };
+    Searched::NoPlan(outcome)
 }
 
-fn stats_json(s: &SolveStats) -> serde_json::Map<String, serde_json::Value> {
+pub(crate) fn stats_json(s: &SolveStats) -> serde_json::Map<String, serde_json::Value> {
     let mut m = serde_json::Map::new();
     m.insert("expanded".into(), s.expanded.into());
     m.insert("generated".into(), s.generated.into());
@@ -294,17 +359,23 @@ fn stats_json(s: &SolveStats) -> serde_json::Map<String, serde_json::Value> {
     m
 }
 
-fn make_plan(sh: &Shared<'_>, paths: &[Path], config: &CbsConfig, seed: u64, stats: &SolveStats) -> Plan {
-    let grid = &sh.instance.grid;
+fn make_plan(
+    instance: &Instance,
+    semantics: Semantics,
+    paths: &[Path],
+    config: &CbsConfig,
+    seed: u64,
+    stats: &SolveStats,
+) -> Plan {
+    let grid = &instance.grid;
     let mut plan = Plan {
-        paths: sh
-            .instance
+        paths: instance
             .agents
             .iter()
             .zip(paths)
             .map(|(a, p)| AgentPath { name: Some(a.name.clone()), cells: p.iter().map(|&v| grid.cell(v)).collect() })
             .collect(),
-        semantics: Some(sh.semantics),
+        semantics: Some(semantics),
         objective: Some(config.objective.name().to_string()),
         ..Plan::default()
     };
@@ -325,7 +396,7 @@ fn conflict_bytes(c: &Vec<Conflict>) -> u64 {
     (std::mem::size_of::<Conflict>() * c.capacity()) as u64
 }
 
-fn cost_of(path: &[VertexId]) -> u64 {
+pub(crate) fn cost_of(path: &[VertexId]) -> u64 {
     path.len() as u64 - 1
 }
 
@@ -359,7 +430,7 @@ impl<'s, 'a> Cbs<'s, 'a> {
             finder: ConflictFinder::new(n),
             table: ConstraintTable::default(),
             cat: AvoidanceTable::default(),
-            mark: vec![u32::MAX; n],
+            mark: vec![u32::MAX; sh.states.num_states()],
             tree: Vec::new(),
             open: Open::new(config.suboptimality),
             pair_cache: FxHashMap::default(),
@@ -383,14 +454,23 @@ impl<'s, 'a> Cbs<'s, 'a> {
     fn plan_agent(&mut self, i: usize) -> Search {
         let global = self.agents[i];
         let q = Query {
-            start: self.sh.starts[global],
+            starts: &self.sh.start_states[global],
             goal: self.sh.goals[global],
             h: self.sh.heur.table(global),
             constraints: &self.table,
             cat: Some(&self.cat),
             deadline: self.sh.deadline,
         };
-        self.low.search(&self.sh.graph, &q)
+        self.low.search(&self.sh.states, &q)
+    }
+
+    /// A found path of states as (its vertices, its states unless the model is the plain grid).
+    fn project(&self, states: Vec<StateId>) -> (Path, Option<Path>) {
+        if self.sh.states.is_grid() {
+            (Path::from(states), None)
+        } else {
+            (Path::from(self.sh.states.project(&states)), Some(Path::from(states)))
+        }
     }
 
     fn run(&mut self) -> Ended {
@@ -405,8 +485,9 @@ impl<'s, 'a> Cbs<'s, 'a> {
             self.load_constraints(ROOT, i);
             match self.plan_agent(i) {
                 Search::Found(p) => {
-                    self.cat.add_path(&p);
-                    root_paths.push(Replanned { agent: i, path: Path::from(p), mdd: None });
+                    let (path, states) = self.project(p);
+                    self.cat.add_path(&path);
+                    root_paths.push(Replanned { agent: i, path, states, mdd: None });
                 }
                 Search::Timeout => return Ended::TimeLimit,
                 Search::NoPath => return Ended::Exhausted { agent: self.agents[i] },
@@ -440,7 +521,12 @@ impl<'s, 'a> Cbs<'s, 'a> {
             let paths: Vec<Path> = locs.iter().map(|&(n, s)| self.tree[n as usize].paths[s].path.clone()).collect();
             let g = self.tree[id as usize].g;
             if self.tree[id as usize].conflicts.is_empty() {
-                return Ended::Solved { paths, cost: g };
+                let states = locs
+                    .iter()
+                    .zip(&paths)
+                    .map(|(&(n, s), p)| self.tree[n as usize].paths[s].states.clone().unwrap_or_else(|| p.clone()))
+                    .collect();
+                return Ended::Solved { paths: states, cost: g };
             }
             // Classify the conflicts (ICBS) and evaluate the heuristic, once per node.
             let conflicts = std::mem::take(&mut self.tree[id as usize].conflicts);
@@ -484,8 +570,8 @@ impl<'s, 'a> Cbs<'s, 'a> {
                         self.cat.add_path(p);
                     }
                 }
-                let path = match self.plan_agent(agent) {
-                    Search::Found(p) => Path::from(p),
+                let (path, states) = match self.plan_agent(agent) {
+                    Search::Found(p) => self.project(p),
                     Search::NoPath => continue,
                     Search::Timeout => return Ended::TimeLimit,
                 };
@@ -494,7 +580,7 @@ impl<'s, 'a> Cbs<'s, 'a> {
                 child_paths[agent] = path.clone();
                 let child_g = self.objective.of(&child_paths);
                 let child_conflicts = self.find_conflicts(&child_paths);
-                children.push((agent, constraint, path, child_g, child_conflicts, same_cost));
+                children.push((agent, constraint, path, child_g, child_conflicts, same_cost, states));
             }
             // Bypass (Boyarski et al. 2015): a child as cheap as the node with fewer conflicts
             // gives the node its path instead of splitting. The path satisfies the node's
@@ -502,13 +588,16 @@ impl<'s, 'a> Cbs<'s, 'a> {
             // (The replanned agent's own cost must be unchanged, not only the objective: a node's
             // paths are each a shortest one under its constraints.)
             if let Some(pos) = children.iter().position(|c| c.5 && c.4.len() < conflicts.len()) {
-                let (agent, _, path, _, child_conflicts, _) = children.swap_remove(pos);
+                let (agent, _, path, _, child_conflicts, _, states) = children.swap_remove(pos);
                 let (n, slot) = locs[agent];
                 let mdd = self.tree[n as usize].paths[slot].mdd.clone();
                 let node = &mut self.tree[id as usize];
                 match node.paths.iter_mut().find(|r| r.agent == agent) {
-                    Some(r) => r.path = path,
-                    None => node.paths.push(Replanned { agent, path, mdd }),
+                    Some(r) => {
+                        r.path = path;
+                        r.states = states;
+                    }
+                    None => node.paths.push(Replanned { agent, path, states, mdd }),
                 }
                 let n_conflicts = child_conflicts.len();
                 self.bytes += conflict_bytes(&child_conflicts);
@@ -516,16 +605,20 @@ impl<'s, 'a> Cbs<'s, 'a> {
                 self.open.push(OpenEntry { f: entry.f, conflicts: n_conflicts, id });
                 continue;
             }
-            for (agent, constraint, path, child_g, child_conflicts, _) in children {
+            for (agent, constraint, path, child_g, child_conflicts, _, states) in children {
                 let n_conflicts = child_conflicts.len();
                 let child = self.tree.len() as u32;
-                self.bytes += (std::mem::size_of::<CtNode>() + std::mem::size_of::<Replanned>() + 4 * path.len() + 40)
-                    as u64
+                let states_len = states.as_ref().map_or(0, |s| 4 * s.len() + 16);
+                self.bytes += (std::mem::size_of::<CtNode>()
+                    + std::mem::size_of::<Replanned>()
+                    + 4 * path.len()
+                    + 40
+                    + states_len) as u64
                     + conflict_bytes(&child_conflicts);
                 self.tree.push(CtNode {
                     parent: id,
                     constraint: Some((agent, constraint)),
-                    paths: vec![Replanned { agent, path, mdd: None }],
+                    paths: vec![Replanned { agent, path, states, mdd: None }],
                     g: child_g,
                     h: None,
                     conflicts: child_conflicts,
@@ -672,8 +765,8 @@ impl<'s, 'a> Cbs<'s, 'a> {
         self.load_constraints(node, agent);
         let global = self.agents[agent];
         let mdd = Rc::new(Mdd::build(
-            &self.sh.graph,
-            self.sh.starts[global],
+            &self.sh.states,
+            &self.sh.start_states[global],
             self.sh.goals[global],
             self.sh.heur.table(global),
             &self.table,

@@ -26,6 +26,7 @@ pub mod mdd;
 mod open;
 pub mod outcome;
 pub mod rotation;
+pub mod state_graph;
 pub mod vertex_cover;
 
 pub use cbs::{CbsConfig, Heuristic, Objective};

@@ -1,17 +1,23 @@
-//! The low level of CBS: space-time A* for one agent under its constraints.
+//! The low level of CBS: space-time A* for one agent under its constraints, over the states of
+//! the motion model ([`StateGraph`]; on the plain grid a state is a vertex).
 //!
-//! States are (vertex, time); every step (move or wait) costs 1, so g = t. The heuristic is
-//! `max(dist(v, goal), goal_free_from - t)`: the BFS distance to the goal, and the earliest time
-//! at which the agent may stop at its goal (one more than the latest vertex constraint on it);
-//! both are lower bounds on the remaining cost and their maximum is consistent. The goal test
-//! respects constraints on the goal at later times: the agent may stop at its goal at `t` only if
-//! no constraint forbids it being there at any time >= t, and only on a fresh arrival (not after
-//! waiting there): a state at the goal reached by waiting is kept apart (its own slot in the
-//! dense table), so that a `FinishAfter` constraint of target reasoning cannot be met by an agent
-//! that sat on its goal since before the constrained time.
+//! Nodes are (state, time); every step (a move to a successor state, or a wait) costs 1, so
+//! g = t. Constraints and the conflict-avoidance table are on vertices: each step is checked on
+//! the vertices of its two states (a step that stays on one vertex, such as a turn on the spot,
+//! counts as a wait). The search may start in any of several states at t = 0 (free start
+//! headings: each agent starts in whichever gives the cheapest path). The heuristic is
+//! `max(dist(s, goal), goal_free_from - t)`: the exact distance from the state to the goal
+//! vertex, and the earliest time at which the agent may stop at its goal (one more than the
+//! latest vertex constraint on it); both are lower bounds on the remaining cost and their
+//! maximum is consistent. The goal test respects constraints on the goal at later times: the
+//! agent may stop at its goal at `t` only if no constraint forbids it being there at any time
+//! from `t` on, and only on a fresh arrival (not after waiting or turning there): a state at the goal
+//! reached from the goal vertex is kept apart (its own slot per goal state in the dense table),
+//! so that a `FinishAfter` constraint of target reasoning cannot be met by an agent that sat on
+//! its goal since before the constrained time.
 //!
 //! Beyond time `cap = max(latest constraint, CAT horizon) + 1` nothing depends on time any more,
-//! so states (v, t >= cap) are merged into (v, cap): the search space is finite and a search for
+//! so nodes (s, t >= cap) are merged into (s, cap): the search space is finite and a search for
 //! an agent that cannot reach its goal under its constraints ends with [`Search::NoPath`].
 //!
 //! OPEN is ordered by f, then by the number of conflicts with the other agents' paths (the
@@ -19,7 +25,7 @@
 
 use crate::avoidance::AvoidanceTable;
 use crate::constraints::ConstraintTable;
-use crate::graph::Graph;
+use crate::state_graph::{StateGraph, StateId};
 use ozomapf_core::VertexId;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
@@ -31,9 +37,9 @@ const DEADLINE_CHECK_EVERY: u64 = 256;
 /// The result of one low-level search.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Search {
-    /// A shortest path under the constraints, from the start (t = 0) to the goal, ending at the
-    /// agent's last arrival at the goal.
-    Found(Vec<VertexId>),
+    /// A shortest path of states under the constraints, from a start state (t = 0) to the goal,
+    /// ending at the agent's last arrival at the goal vertex.
+    Found(Vec<StateId>),
     /// No path satisfies the constraints.
     NoPath,
     /// The deadline passed.
@@ -42,9 +48,10 @@ pub enum Search {
 
 /// One agent's search problem.
 pub struct Query<'a> {
-    pub start: VertexId,
+    /// The states the agent may start in (one, or several when its start heading is free).
+    pub starts: &'a [StateId],
     pub goal: VertexId,
-    /// Distances to the goal (from [`crate::heuristics::Heuristics`]).
+    /// Distances from each state to the goal (from [`crate::heuristics::Heuristics`]).
     pub h: &'a [u32],
     pub constraints: &'a ConstraintTable,
     pub cat: Option<&'a AvoidanceTable>,
@@ -53,7 +60,7 @@ pub struct Query<'a> {
 
 #[derive(Copy, Clone, Debug)]
 struct Node {
-    v: VertexId,
+    s: StateId,
     t: u32,
     conflicts: u32,
     parent: u32,
@@ -89,7 +96,8 @@ const NO_PARENT: u32 = u32::MAX;
 pub struct LowLevel {
     nodes: Vec<Node>,
     open: BinaryHeap<OpenItem>,
-    /// min(t, cap) * num_vertices + v -> index of the best node for that state, valid where
+    /// min(t, cap) * (num_states + states_per_vertex) + s (or, for a held goal state, num_states +
+    /// its index at the goal) -> index of the best node for that state, valid where
     /// `best_stamp` equals `stamp` (so the table need not be cleared between searches).
     best: Vec<u32>,
     best_stamp: Vec<u32>,
@@ -106,18 +114,19 @@ impl LowLevel {
     }
 
     /// Finds a shortest path for `q` on `graph`.
-    pub fn search(&mut self, graph: &Graph, q: &Query<'_>) -> Search {
+    pub fn search(&mut self, graph: &StateGraph, q: &Query<'_>) -> Search {
         self.calls += 1;
         self.nodes.clear();
         self.open.clear();
         let ct = q.constraints;
-        if q.h[q.start as usize] == u32::MAX || ct.vertex_forbidden(q.start, 0) || ct.goal_blocked() {
+        if ct.goal_blocked() {
             return Search::NoPath;
         }
         let cap = ct.max_time().max(q.cat.map_or(0, |c| c.horizon())) + 1;
-        let n = graph.num_vertices();
-        // One extra slot per time step: the goal reached by waiting there (`Node::held`).
-        let need = (cap as usize + 1) * (n + 1);
+        let n = graph.num_states();
+        // Extra slots per time step: the goal's states reached from the goal (`Node::held`).
+        let width = n + graph.states_per_vertex() as usize;
+        let need = (cap as usize + 1) * width;
         if self.best.len() < need {
             self.best.resize(need, 0);
             self.best_stamp.resize(need, 0);
@@ -128,22 +137,35 @@ impl LowLevel {
             self.stamp = 1;
         }
         let stamp = self.stamp;
-        let key = |v: VertexId, t: u32, held: bool| t.min(cap) as usize * (n + 1) + if held { n } else { v as usize };
+        let key = |s: StateId, t: u32, held: bool| {
+            t.min(cap) as usize * width + if held { n + graph.index_of(s) as usize } else { s as usize }
+        };
         let goal_free = ct.goal_free_from();
-        let heur = |v: VertexId, t: u32| q.h[v as usize].max(goal_free.saturating_sub(t));
+        let heur = |s: StateId, t: u32| q.h[s as usize].max(goal_free.saturating_sub(t));
 
-        self.nodes.push(Node { v: q.start, t: 0, conflicts: 0, parent: NO_PARENT, held: false });
-        self.best[key(q.start, 0, false)] = 0;
-        self.best_stamp[key(q.start, 0, false)] = stamp;
-        self.open.push(OpenItem { f: heur(q.start, 0), conflicts: 0, h: heur(q.start, 0), idx: 0 });
+        for &s in q.starts {
+            if q.h[s as usize] == u32::MAX || ct.vertex_forbidden(graph.vertex_of(s), 0) {
+                continue;
+            }
+            let k = key(s, 0, false);
+            if self.best_stamp[k] == stamp {
+                continue; // listed twice
+            }
+            let idx = self.nodes.len() as u32;
+            self.nodes.push(Node { s, t: 0, conflicts: 0, parent: NO_PARENT, held: false });
+            self.best[k] = idx;
+            self.best_stamp[k] = stamp;
+            self.open.push(OpenItem { f: heur(s, 0), conflicts: 0, h: heur(s, 0), idx });
+        }
         let mut since_check = 0u64;
         while let Some(item) = self.open.pop() {
             let node = self.nodes[item.idx as usize];
-            let k = key(node.v, node.t, node.held);
+            let k = key(node.s, node.t, node.held);
             if self.best[k] != item.idx {
                 continue; // superseded by a better node for the same state
             }
-            if node.v == q.goal && node.t >= goal_free && !node.held {
+            let u = graph.vertex_of(node.s);
+            if u == q.goal && node.t >= goal_free && !node.held {
                 return Search::Found(self.path_to(item.idx));
             }
             self.expanded += 1;
@@ -155,15 +177,16 @@ impl LowLevel {
                 }
             }
             let t = node.t + 1;
-            let nbrs = graph.neighbours(node.v);
-            for k in 0..=nbrs.len() {
-                let v = if k == nbrs.len() { node.v } else { nbrs[k] };
-                if q.h[v as usize] == u32::MAX || ct.move_forbidden(node.v, v, t) {
+            let succ = graph.successors(node.s);
+            for k in 0..=succ.len() {
+                let s = if k == succ.len() { node.s } else { succ[k] };
+                let v = graph.vertex_of(s);
+                if q.h[s as usize] == u32::MAX || ct.move_forbidden(u, v, t) {
                     continue;
                 }
-                let conflicts = node.conflicts + q.cat.map_or(0, |c| c.step_conflicts(node.v, v, t));
-                let held = v == q.goal && node.v == q.goal;
-                let k = key(v, t, held);
+                let conflicts = node.conflicts + q.cat.map_or(0, |c| c.step_conflicts(u, v, t));
+                let held = v == q.goal && u == q.goal;
+                let k = key(s, t, held);
                 if self.best_stamp[k] == stamp {
                     let o = self.nodes[self.best[k] as usize];
                     if (o.t, o.conflicts) <= (t, conflicts) {
@@ -171,21 +194,21 @@ impl LowLevel {
                     }
                 }
                 let idx = self.nodes.len() as u32;
-                self.nodes.push(Node { v, t, conflicts, parent: item.idx, held });
+                self.nodes.push(Node { s, t, conflicts, parent: item.idx, held });
                 self.best[k] = idx;
                 self.best_stamp[k] = stamp;
-                let h = heur(v, t);
+                let h = heur(s, t);
                 self.open.push(OpenItem { f: t + h, conflicts, h, idx });
             }
         }
         Search::NoPath
     }
 
-    fn path_to(&self, mut idx: u32) -> Vec<VertexId> {
+    fn path_to(&self, mut idx: u32) -> Vec<StateId> {
         let mut path = Vec::with_capacity(self.nodes[idx as usize].t as usize + 1);
         while idx != NO_PARENT {
             let n = self.nodes[idx as usize];
-            path.push(n.v);
+            path.push(n.s);
             idx = n.parent;
         }
         path.reverse();

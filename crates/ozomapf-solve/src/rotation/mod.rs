@@ -2,8 +2,9 @@
 //! forward, turns 90 degrees left or right on the spot, or waits (the model of the paper's
 //! section 5, after Barták et al. 2018, where each action is one timed robot primitive).
 //!
-//! - [`solve_rotations`]: Conflict-Based Search over (tile, heading) states, optimal in
-//!   sum-of-costs, for standard and move-to-unoccupied semantics ([`cbs`]).
+//! - [`solve_rotations`]: the one CBS of [`crate::cbs`] (ICBS, CG, target reasoning) over the
+//!   (tile, heading) states of [`states`], optimal in sum-of-costs, for standard and
+//!   move-to-unoccupied semantics ([`solve`]).
 //! - [`brute_force::optimal_cost`]: an independent Dijkstra over joint (tile, heading) states,
 //!   for tests. The two share no code.
 //!
@@ -17,9 +18,10 @@
 //! placement arrows show).
 
 pub mod brute_force;
-pub mod cbs;
+pub mod solve;
+pub mod states;
 
-pub use cbs::solve_rotations;
+pub use solve::solve_rotations;
 
 use ozomapf_core::{Dir, Instance};
 

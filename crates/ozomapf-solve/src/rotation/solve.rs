@@ -1,0 +1,80 @@
+//! Rotation-aware planning with the one CBS of [`crate::cbs`] (ICBS with MDD cardinal conflicts,
+//! bypass, the CG heuristic and target reasoning) over the (tile, heading) states of
+//! [`super::states`]. Constraints and conflicts are on tiles as the validator checks them; the
+//! low level and the MDDs search over states, starting from each agent's allowed start headings.
+
+use super::states::{heading_of, rotation_states, start_states};
+use super::StartHeadings;
+use crate::cbs::{cost_of, search_motion, stats_json, Motion, Searched};
+use crate::outcome::{NoPlanReason, SolveOptions, SolveOutcome, SolveStats};
+use crate::CbsConfig;
+use ozomapf_core::{AgentPath, Instance, Plan, Semantics, SolverInfo};
+use std::time::Instant;
+
+/// Solves `instance` with rotations, optimal in sum-of-costs under `opts.semantics`.
+///
+/// Returns a plan in instance order, agents named, with `headings` (one per position),
+/// semantics, objective `soc`, stated cost and makespan, solver `cbs-rotations`; trailing waits
+/// at the goal are trimmed. [`NoPlanReason::Infeasible`] when an agent cannot reach its goal,
+/// the instance is not well formed or the start headings do not fit; [`NoPlanReason::TimeLimit`]
+/// when `opts.time_limit` runs out (an instance with no plan although each agent can reach its
+/// goal alone makes the search run until then).
+pub fn solve_rotations(instance: &Instance, opts: &SolveOptions, start: &StartHeadings) -> SolveOutcome {
+    let started = Instant::now();
+    let infeasible = |agent: usize, message: String| {
+        let stats = SolveStats { time_s: started.elapsed().as_secs_f64(), ..SolveStats::default() };
+        SolveOutcome::NoPlan { reason: NoPlanReason::Infeasible { agent, message }, stats }
+    };
+    if let Err((i, problem)) = instance.check() {
+        return infeasible(i, format!("the instance is not well formed: {problem}"));
+    }
+    if let Err(message) = start.check(instance) {
+        return infeasible(0, message);
+    }
+    let motion = Motion { states: rotation_states(&instance.grid), starts: start_states(instance, start) };
+    match search_motion(instance, opts, &CbsConfig::default(), started, motion) {
+        Searched::Solved { states, cost, stats } => {
+            let plan = make_plan(instance, &states, cost, opts.semantics, opts.seed, &stats);
+            SolveOutcome::Solved { plan, cost, stats }
+        }
+        Searched::NoPlan(outcome) => outcome,
+    }
+}
+
+fn make_plan(
+    instance: &Instance,
+    paths: &[std::rc::Rc<[u32]>],
+    cost: u64,
+    semantics: Semantics,
+    seed: u64,
+    stats: &SolveStats,
+) -> Plan {
+    let grid = &instance.grid;
+    let mut plan = Plan {
+        paths: instance
+            .agents
+            .iter()
+            .zip(paths)
+            .map(|(a, p)| AgentPath {
+                name: Some(a.name.clone()),
+                cells: p.iter().map(|&s| grid.cell(s / 4)).collect(),
+            })
+            .collect(),
+        headings: Some(paths.iter().map(|p| p.iter().map(|&s| heading_of(s)).collect()).collect()),
+        semantics: Some(semantics),
+        objective: Some("soc".to_string()),
+        ..Plan::default()
+    };
+    plan.trim();
+    plan.stated_cost = Some(cost);
+    plan.stated_makespan = Some(paths.iter().map(|p| cost_of(p)).max().unwrap_or(0));
+    let mut m = stats_json(stats);
+    m.insert("rotations".into(), true.into());
+    plan.solver = Some(SolverInfo {
+        name: "cbs-rotations".to_string(),
+        version: ozomapf_core::VERSION.to_string(),
+        seed,
+        stats: m,
+    });
+    plan
+}

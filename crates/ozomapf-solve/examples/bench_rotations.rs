@@ -1,6 +1,7 @@
 //! Benchmark rotation-aware planning (not run in CI).
 //!
-//! `cargo run --release -p ozomapf-solve --example bench_rotations -- [DIR|FILE.ozomap ...] [--time-limit S]`
+//! `cargo run --release -p ozomapf-solve --example bench_rotations -- [DIR|FILE.ozomap ...] [--time-limit S] \
+//!  [--heuristic zero|cg|wdg] [--no-targets]`
 //!
 //! Every `.ozomap` file given (or in the directories given; by default the built-in prototype
 //! maps), both semantics, free start headings and the fixed default heading
@@ -11,17 +12,27 @@
 use ozomapf_core::formats::{builtin, builtin_names, ozomap};
 use ozomapf_core::rotation::{validate_rotations_from, DEFAULT_HEADING};
 use ozomapf_core::{Instance, Semantics};
-use ozomapf_solve::rotation::{solve_rotations, StartHeadings};
-use ozomapf_solve::{SolveOptions, SolveOutcome};
+use ozomapf_solve::rotation::{solve_rotations_with, StartHeadings};
+use ozomapf_solve::{CbsConfig, Heuristic, SolveOptions, SolveOutcome};
 use std::time::Duration;
 
 fn main() {
     let mut limit_s = 10.0;
+    let mut config = CbsConfig::default();
     let mut inputs: Vec<String> = Vec::new();
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         if a == "--time-limit" {
             limit_s = args.next().and_then(|s| s.parse().ok()).expect("--time-limit S");
+        } else if a == "--heuristic" {
+            config.heuristic = match args.next().as_deref() {
+                Some("zero") => Heuristic::Zero,
+                Some("cg") => Heuristic::Cg,
+                Some("wdg") => Heuristic::Wdg,
+                other => panic!("--heuristic zero|cg|wdg, not {other:?}"),
+            };
+        } else if a == "--no-targets" {
+            config.targets = false;
         } else {
             inputs.push(a);
         }
@@ -54,7 +65,7 @@ fn main() {
             for (label, start) in [("free", StartHeadings::Free), ("default", StartHeadings::All(DEFAULT_HEADING))] {
                 let opts = SolveOptions { semantics, time_limit: Some(Duration::from_secs_f64(limit_s)), seed: 0 };
                 let t0 = std::time::Instant::now();
-                let out = solve_rotations(inst, &opts, &start);
+                let out = solve_rotations_with(inst, &opts, &start, &config);
                 let dt = t0.elapsed().as_secs_f64();
                 match out {
                     SolveOutcome::Solved { plan, cost, stats } => {
@@ -68,7 +79,10 @@ fn main() {
                         println!("{name}\t{semantics}\t{label}\tyes\t{dt:.3}\t{}\t{cost}", stats.expanded);
                     }
                     SolveOutcome::NoPlan { reason, stats } => {
-                        println!("{name}\t{semantics}\t{label}\tno ({reason:?})\t{dt:.3}\t{}\t-", stats.expanded);
+                        println!(
+                            "{name}\t{semantics}\t{label}\tno ({reason:?})\t{dt:.3} (solver {:.3})\t{}\t-",
+                            stats.time_s, stats.expanded
+                        );
                     }
                 }
             }

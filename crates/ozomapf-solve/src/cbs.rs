@@ -806,11 +806,18 @@ impl<'s, 'a> Cbs<'s, 'a> {
 
     /// How CBS splits on `c` in this search (with target reasoning when enabled).
     fn split_of(&self, paths: &[Path], c: &Conflict) -> [(usize, Constraint); 2] {
-        if self.targets {
+        let split = if self.targets {
             c.split_target(|i| paths[i].len(), |i| self.sh.goals[self.agents[i]])
         } else {
             c.split()
+        };
+        // Not a target split: the m2u range split where it applies.
+        if split == c.split() {
+            if let Some(range) = crate::m2u_split::range_split(c) {
+                return range;
+            }
         }
+        split
     }
 
     fn cardinality(&mut self, locs: &[PathLoc], paths: &[Path], c: &Conflict) -> Cardinality {

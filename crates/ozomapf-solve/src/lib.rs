@@ -22,6 +22,7 @@ pub mod graph;
 mod hashing;
 pub mod heuristics;
 pub mod low_level;
+pub mod m2u_split;
 pub mod mdd;
 mod open;
 pub mod outcome;

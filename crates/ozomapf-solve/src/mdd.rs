@@ -13,6 +13,10 @@
 //! level t stands on the constrained vertex, and an edge constraint when the levels t - 1 and t
 //! stand on its two ends. Several start states (free start headings) make level 0 hold all the
 //! start states from which the cost is reached.
+//!
+//! Only what the classification needs is kept once the MDD is built: per level, the one vertex
+//! of a singleton level (a few bytes per level, and one allocation per MDD, so that the many
+//! MDDs of a large constraint tree are cheap to hold and to free).
 
 use crate::constraints::ConstraintTable;
 use crate::state_graph::{StateGraph, StateId};
@@ -20,12 +24,10 @@ use ozomapf_core::VertexId;
 
 const NOT_SINGLE: VertexId = VertexId::MAX;
 
-/// The levels of an MDD: `levels[t]` lists the states at time t, sorted, and `single[t]` the one
-/// vertex they all stand on (`NOT_SINGLE`: several). After the last level the agent rests at its
-/// goal.
+/// An MDD, as much of it as ICBS needs: `single[t]` is the one vertex all states of level t
+/// stand on (`NOT_SINGLE`: several). After the last level the agent rests at its goal.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Mdd {
-    levels: Vec<Vec<StateId>>,
     single: Vec<VertexId>,
 }
 
@@ -107,7 +109,7 @@ impl Mdd {
                 _ => NOT_SINGLE,
             })
             .collect();
-        Mdd { levels, single }
+        Mdd { single }
     }
 
     /// The only vertex the agent can be at at time `t` when all states of level t stand on one
@@ -120,15 +122,15 @@ impl Mdd {
 
     /// An estimate of the heap memory the MDD holds, bytes.
     pub fn heap_bytes(&self) -> u64 {
-        self.levels.iter().map(|l| 24 + 4 * l.capacity() as u64).sum::<u64>() + 4 * self.single.capacity() as u64
+        4 * self.single.capacity() as u64
     }
 
     /// Number of levels (cost + 1).
     pub fn len(&self) -> usize {
-        self.levels.len()
+        self.single.len()
     }
 
     pub fn is_empty(&self) -> bool {
-        self.levels.is_empty()
+        self.single.is_empty()
     }
 }

@@ -21,7 +21,7 @@ pub mod brute_force;
 pub mod solve;
 pub mod states;
 
-pub use solve::solve_rotations;
+pub use solve::{solve_rotations, solve_rotations_with};
 
 use ozomapf_core::{Dir, Instance};
 

@@ -20,6 +20,19 @@ use std::time::Instant;
 /// when `opts.time_limit` runs out (an instance with no plan although each agent can reach its
 /// goal alone makes the search run until then).
 pub fn solve_rotations(instance: &Instance, opts: &SolveOptions, start: &StartHeadings) -> SolveOutcome {
+    solve_rotations_with(instance, opts, start, &CbsConfig::default())
+}
+
+/// [`solve_rotations`] with a choice of CBS tuning (for benchmarks and experiments). The plan's
+/// objective is `config.objective`; K-robustness is not supported with rotations (the
+/// heading-aware validator does not check it) and a `k_robust` above 0 is ignored.
+pub fn solve_rotations_with(
+    instance: &Instance,
+    opts: &SolveOptions,
+    start: &StartHeadings,
+    config: &CbsConfig,
+) -> SolveOutcome {
+    let config = CbsConfig { k_robust: 0, ..*config };
     let started = Instant::now();
     let infeasible = |agent: usize, message: String| {
         let stats = SolveStats { time_s: started.elapsed().as_secs_f64(), ..SolveStats::default() };
@@ -32,9 +45,9 @@ pub fn solve_rotations(instance: &Instance, opts: &SolveOptions, start: &StartHe
         return infeasible(0, message);
     }
     let motion = Motion { states: rotation_states(&instance.grid), starts: start_states(instance, start) };
-    match search_motion(instance, opts, &CbsConfig::default(), started, motion) {
+    match search_motion(instance, opts, &config, started, motion) {
         Searched::Solved { states, cost, stats } => {
-            let plan = make_plan(instance, &states, cost, opts.semantics, opts.seed, &stats);
+            let plan = make_plan(instance, &states, &config, opts.semantics, opts.seed, &stats);
             SolveOutcome::Solved { plan, cost, stats }
         }
         Searched::NoPlan(outcome) => outcome,
@@ -44,7 +57,7 @@ pub fn solve_rotations(instance: &Instance, opts: &SolveOptions, start: &StartHe
 fn make_plan(
     instance: &Instance,
     paths: &[std::rc::Rc<[u32]>],
-    cost: u64,
+    config: &CbsConfig,
     semantics: Semantics,
     seed: u64,
     stats: &SolveStats,
@@ -62,11 +75,11 @@ fn make_plan(
             .collect(),
         headings: Some(paths.iter().map(|p| p.iter().map(|&s| heading_of(s)).collect()).collect()),
         semantics: Some(semantics),
-        objective: Some("soc".to_string()),
+        objective: Some(config.objective.name().to_string()),
         ..Plan::default()
     };
     plan.trim();
-    plan.stated_cost = Some(cost);
+    plan.stated_cost = Some(paths.iter().map(|p| cost_of(p)).sum());
     plan.stated_makespan = Some(paths.iter().map(|p| cost_of(p)).max().unwrap_or(0));
     let mut m = stats_json(stats);
     m.insert("rotations".into(), true.into());

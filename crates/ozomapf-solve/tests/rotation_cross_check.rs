@@ -1,6 +1,10 @@
-//! The rotation-aware CBS against its own brute force on random small instances, per semantics
-//! and start-heading rule: equal optimal costs, agreement on infeasibility, and every plan valid
-//! under the heading-aware validator (`validate_rotations`) with the costs it states.
+//! Rotation-aware planning (the one CBS over (tile, heading) states) against the independent
+//! brute force on random small instances, per semantics and start-heading rule (free, one
+//! heading for all, one per agent; each rule checked on many instances): equal optimal costs,
+//! agreement on infeasibility, and every plan valid under the heading-aware validator
+//! (`validate_rotations`, with the fixed start headings where they are fixed) with the costs it
+//! states. Free start headings are also checked against every fixed assignment: the free optimum
+//! is the least of theirs.
 
 mod common;
 
@@ -13,15 +17,20 @@ use ozomapf_solve::{NoPlanReason, SolveOptions, SolveOutcome};
 use std::time::{Duration, Instant};
 
 /// Instances with a plan to compare, per semantics (infeasible ones come on top).
-const SOLVED: usize = 110;
+const SOLVED: usize = 220;
+/// Of them, at least this many per start-heading rule (free, all, per agent).
+const PER_RULE: usize = 50;
 const MAX_STATES: usize = 150_000;
 
-fn random_headings(rng: &mut Rng, inst: &Instance) -> StartHeadings {
-    match rng.range(0, 2) {
+/// A random start-heading rule, and its index (0 free, 1 all, 2 per agent).
+fn random_headings(rng: &mut Rng, inst: &Instance) -> (usize, StartHeadings) {
+    let rule = rng.range(0, 2) as usize;
+    let start = match rule {
         0 => StartHeadings::Free,
         1 => StartHeadings::All(Dir::ALL[rng.range(0, 3) as usize]),
         _ => StartHeadings::PerAgent((0..inst.agents.len()).map(|_| Dir::ALL[rng.range(0, 3) as usize]).collect()),
-    }
+    };
+    (rule, start)
 }
 
 fn fixed_starts(start: &StartHeadings, n: usize) -> Option<Vec<Dir>> {
@@ -36,9 +45,10 @@ fn cross_check(semantics: Semantics, seed: u64) {
     let mut rng = Rng::new(seed);
     let (mut solved, mut infeasible, mut too_large, mut timed_out) = (0, 0, 0, 0);
     let mut bf_s = 0.0;
-    while solved < SOLVED {
+    let mut per_rule = [0usize; 3];
+    while solved < SOLVED || per_rule.iter().any(|&n| n < PER_RULE) {
         let inst = random_instance(&mut rng, 3);
-        let start = random_headings(&mut rng, &inst);
+        let (rule, start) = random_headings(&mut rng, &inst);
         let t0 = Instant::now();
         let bf = optimal_cost(&inst, semantics, &start, MAX_STATES);
         bf_s += t0.elapsed().as_secs_f64();
@@ -70,6 +80,7 @@ fn cross_check(semantics: Semantics, seed: u64) {
                     validate_rotations_from(&inst, &plan, semantics, Some(&s)).unwrap();
                 }
                 solved += 1;
+                per_rule[rule] += 1;
             }
             BruteForce::Infeasible => {
                 let opts = SolveOptions { semantics, time_limit: Some(Duration::from_millis(30)), seed: 0 };
@@ -86,9 +97,12 @@ fn cross_check(semantics: Semantics, seed: u64) {
         }
     }
     eprintln!(
-        "{semantics}: {solved} solved with the brute-force cost, {infeasible} infeasible, {timed_out} feasible but \
-         timed out (5 s), {too_large} skipped as too large for brute force; brute force took {bf_s:.1} s"
+        "{semantics}: {solved} solved with the brute-force cost (free / all / per agent: {per_rule:?}), {infeasible} \
+         infeasible, {timed_out} feasible but timed out (5 s), {too_large} skipped as too large for brute force; brute \
+         force took {bf_s:.1} s"
     );
+    // CBS is exponential on tight puzzles (a feasible instance of 3 agents in a few tiles may
+    // need very many splits); a few of these may run out of time, each with a sound bound.
     assert!(timed_out <= 3, "{timed_out} feasible instances timed out");
     assert!(infeasible > 0, "no infeasible instance was generated");
 }
@@ -101,4 +115,59 @@ fn rotation_cbs_matches_brute_force_standard() {
 #[test]
 fn rotation_cbs_matches_brute_force_m2u() {
     cross_check(Semantics::M2u, 12);
+}
+
+/// The cost of `inst` under `start`, `None` when it has no plan.
+fn solved_cost(inst: &Instance, semantics: Semantics, start: &StartHeadings) -> Option<u64> {
+    let opts = SolveOptions { semantics, time_limit: Some(Duration::from_secs(5)), seed: 0 };
+    match solve_rotations(inst, &opts, start) {
+        SolveOutcome::Solved { plan, cost, .. } => {
+            let fixed = fixed_starts(start, inst.agents.len());
+            let costs = validate_rotations_from(inst, &plan, semantics, fixed.as_deref())
+                .unwrap_or_else(|v| panic!("invalid plan {plan:?} on {inst:?} with {start:?}: {v}"));
+            assert_eq!(costs.sum_of_costs, cost);
+            Some(cost)
+        }
+        SolveOutcome::NoPlan { reason: NoPlanReason::Infeasible { .. }, .. } => None,
+        other => panic!("{other:?} on {inst:?} with {start:?}"),
+    }
+}
+
+/// With free start headings the solver picks each agent's best one: the free optimum is the
+/// least optimum over all 4^k fixed per-agent assignments (k <= 2 agents).
+fn free_is_best_fixed(semantics: Semantics, seed: u64) {
+    let mut rng = Rng::new(seed);
+    let mut compared = 0;
+    let mut free_beats_default = 0;
+    while compared < 60 {
+        let inst = random_instance(&mut rng, 2);
+        let k = inst.agents.len();
+        let bf = optimal_cost(&inst, semantics, &StartHeadings::Free, MAX_STATES);
+        if !matches!(bf, BruteForce::Optimal(_)) {
+            continue;
+        }
+        let free = solved_cost(&inst, semantics, &StartHeadings::Free);
+        let mut best: Option<u64> = None;
+        for code in 0..4usize.pow(k as u32) {
+            let dirs: Vec<Dir> = (0..k).map(|i| Dir::ALL[(code >> (2 * i)) & 3]).collect();
+            if let Some(c) = solved_cost(&inst, semantics, &StartHeadings::PerAgent(dirs)) {
+                best = Some(best.map_or(c, |b| b.min(c)));
+            }
+        }
+        assert_eq!(free, best, "free start headings vs the best fixed ones on {inst:?} under {semantics}");
+        let default = solved_cost(&inst, semantics, &StartHeadings::All(Dir::Right));
+        free_beats_default += usize::from(default.is_none_or(|d| Some(d) > free));
+        compared += 1;
+    }
+    assert!(free_beats_default > 0, "no instance where a free start heading is cheaper than facing right");
+}
+
+#[test]
+fn free_start_headings_are_the_best_fixed_ones_standard() {
+    free_is_best_fixed(Semantics::Standard, 21);
+}
+
+#[test]
+fn free_start_headings_are_the_best_fixed_ones_m2u() {
+    free_is_best_fixed(Semantics::M2u, 22);
 }

@@ -1,6 +1,6 @@
 //! An independent reference for rotation-aware planning, for tests: Dijkstra over joint states.
 //!
-//! It shares no code with the rotation CBS: a state is, per agent, its tile and heading plus a
+//! It shares no code with the CBS: a state is, per agent, its tile and heading plus a
 //! "finished" flag. An agent on its goal tile may declare itself finished at zero cost, after
 //! which it never acts again (it still occupies its goal). Each joint time step costs the number
 //! of unfinished agents; in one step every unfinished agent waits, turns 90 degrees left or

@@ -9,9 +9,12 @@
 //! Results are deterministic: the same instance and options give the same plan.
 //!
 //! Files, one concept each: [`constraints`] (constraints and the per-agent table),
-//! [`conflicts`] (detection and sound splits), [`low_level`] (space-time A*), [`heuristics`]
-//! (BFS distances), [`avoidance`] (conflict-avoidance table), [`mdd`] (MDDs for ICBS),
-//! [`vertex_cover`] (CG/WDG covers), [`cbs`] (the high level), [`brute_force`] (the reference).
+//! [`conflicts`] (detection and sound splits), [`m2u_split`] (the range split of m2u's
+//! enter-occupied conflict), [`state_graph`] (the motion model: plain grid or (tile, heading)
+//! states), [`low_level`] (space-time A* over states), [`heuristics`] (BFS distances),
+//! [`avoidance`] (conflict-avoidance table), [`mdd`] (MDDs for ICBS), [`vertex_cover`] (CG/WDG
+//! covers), [`cbs`] (the high level, one for every motion model), [`rotation`] (rotation-aware
+//! planning with it), [`brute_force`] (the reference).
 
 pub mod avoidance;
 pub mod brute_force;

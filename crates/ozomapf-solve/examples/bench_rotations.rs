@@ -3,10 +3,11 @@
 //! `cargo run --release -p ozomapf-solve --example bench_rotations -- [DIR|FILE.ozomap ...] [--time-limit S] \
 //!  [--heuristic zero|cg|wdg] [--no-targets]`
 //!
-//! Every `.ozomap` file given (or in the directories given; by default the built-in prototype
-//! maps), both semantics, free start headings and the fixed default heading
-//! ([`ozomapf_core::rotation::DEFAULT_HEADING`]): one row per run with map, semantics, start
-//! headings, solved, time_s, high-level expanded nodes and cost. Every plan is checked with
+//! Every `.ozomap` file given (or in the directories given; by default every built-in instance:
+//! the prototype maps and the desynchronization study's maps), both semantics, free start
+//! headings and the fixed default heading ([`ozomapf_core::rotation::DEFAULT_HEADING`]): one row
+//! per run with map, semantics, start headings, solved, time_s (and the solver's own time when
+//! not solved), high-level expanded nodes and cost. Every plan is checked with
 //! [`ozomapf_core::rotation::validate_rotations_from`].
 
 use ozomapf_core::formats::{builtin, builtin_names, ozomap};
@@ -55,7 +56,7 @@ fn main() {
         }
     }
     if inputs.is_empty() {
-        for name in builtin_names().into_iter().filter(|n| !n.starts_with("desync-")) {
+        for name in builtin_names() {
             instances.push((name.to_string(), builtin(name).unwrap()));
         }
     }

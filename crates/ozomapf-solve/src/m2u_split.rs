@@ -28,3 +28,34 @@ pub fn range_split(c: &Conflict) -> Option<[(usize, Constraint); 2]> {
         _ => None,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every two-agent step over three vertices that m2u allows (no shared vertex before or after,
+    /// nobody entering a vertex occupied before the step) obeys one child of the split, and the
+    /// split's children are the two agents' ranges over the conflict's two time steps.
+    #[test]
+    fn every_valid_m2u_step_obeys_one_child() {
+        let c = Conflict { t: 5, a: 0, b: 1, kind: ConflictKind::EnterOccupied { v: 2 } };
+        let [(a, ca), (b, cb)] = range_split(&c).unwrap();
+        assert_eq!((a, b), (0, 1));
+        assert_eq!(ca, Constraint::Range { v: 2, t0: 4, t1: 5 });
+        assert_eq!(cb, ca);
+        let off = |p0: u32, p1: u32| p0 != 2 && p1 != 2;
+        let mut valid = 0;
+        for code in 0..81u32 {
+            let (a0, a1, b0, b1) = (code % 3, code / 3 % 3, code / 9 % 3, code / 27);
+            let enters_occupied = (a1 != a0 && a1 == b0) || (b1 != b0 && b1 == a0);
+            if a0 == b0 || a1 == b1 || enters_occupied {
+                continue;
+            }
+            valid += 1;
+            assert!(off(a0, a1) || off(b0, b1), "a {a0}->{a1}, b {b0}->{b1} obeys neither child");
+        }
+        assert!(valid > 0);
+        let vertex = Conflict { t: 5, a: 0, b: 1, kind: ConflictKind::Vertex { v: 2 } };
+        assert_eq!(range_split(&vertex), None);
+    }
+}

@@ -50,7 +50,7 @@ use crate::graph::Graph;
 use crate::hashing::FxHashMap;
 use crate::heuristics::Heuristics;
 use crate::low_level::{LowLevel, Query, Search};
-use crate::mdd::Mdd;
+use crate::mdd::{Mdd, MddScratch};
 use crate::open::{Open, OpenEntry};
 use crate::outcome::{NoPlanReason, SolveOptions, SolveOutcome, SolveStats};
 use crate::state_graph::{StateGraph, StateId};
@@ -243,7 +243,7 @@ struct Cbs<'s, 'a> {
     finder: ConflictFinder,
     table: ConstraintTable,
     cat: AvoidanceTable,
-    mark: Vec<u32>,
+    mark: MddScratch,
     tree: Vec<CtNode>,
     open: Open,
     /// WDG: Δ per pair of paths (their locations determine the agents' constraints).
@@ -430,7 +430,7 @@ impl<'s, 'a> Cbs<'s, 'a> {
             finder: ConflictFinder::new(n),
             table: ConstraintTable::default(),
             cat: AvoidanceTable::default(),
-            mark: vec![u32::MAX; sh.states.num_states()],
+            mark: MddScratch::new(sh.states.num_states()),
             tree: Vec::new(),
             open: Open::new(config.suboptimality),
             pair_cache: FxHashMap::default(),

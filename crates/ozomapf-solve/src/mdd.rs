@@ -16,7 +16,8 @@
 //!
 //! Only what the classification needs is kept once the MDD is built: per level, the one vertex
 //! of a singleton level (a few bytes per level, and one allocation per MDD, so that the many
-//! MDDs of a large constraint tree are cheap to hold and to free).
+//! MDDs of a large constraint tree are cheap to hold and to free). The levels are built in
+//! scratch space reused between builds ([`MddScratch`]).
 
 use crate::constraints::ConstraintTable;
 use crate::state_graph::{StateGraph, StateId};
@@ -31,12 +32,31 @@ pub struct Mdd {
     single: Vec<VertexId>,
 }
 
+/// Scratch space for [`Mdd::build`], reused between builds so that a build allocates only the
+/// MDD it returns.
+#[derive(Clone, Debug, Default)]
+pub struct MddScratch {
+    /// Per state: the level it was last marked at (`u32::MAX`: none); left all `u32::MAX`.
+    mark: Vec<u32>,
+    /// The levels' states, one level after the other (removed ones set to `DEAD`).
+    states: Vec<StateId>,
+    /// Level t is `states[first[t]..first[t + 1]]`.
+    first: Vec<usize>,
+}
+
+const DEAD: StateId = StateId::MAX;
+
+impl MddScratch {
+    /// Scratch space for a graph of `num_states` states.
+    pub fn new(num_states: usize) -> MddScratch {
+        MddScratch { mark: vec![u32::MAX; num_states], ..MddScratch::default() }
+    }
+}
+
 impl Mdd {
     /// Builds the MDD of all paths from one of `starts` to `goal` of cost `cost` (last arrival at
     /// the goal at `cost`) satisfying `constraints`, with `h` the distances to the goal. `cost`
     /// must be the agent's optimal cost under the constraints (so the goal is free after `cost`).
-    /// `mark` is scratch space of one entry per state, all `u32::MAX`, left so.
-    #[allow(clippy::too_many_arguments)]
     pub fn build(
         graph: &StateGraph,
         starts: &[StateId],
@@ -44,21 +64,26 @@ impl Mdd {
         h: &[u32],
         constraints: &ConstraintTable,
         cost: u32,
-        mark: &mut [u32],
+        scratch: &mut MddScratch,
     ) -> Mdd {
-        let mut levels: Vec<Vec<StateId>> = Vec::with_capacity(cost as usize + 1);
-        let mut first: Vec<StateId> = starts
-            .iter()
-            .copied()
-            .filter(|&s| h[s as usize] <= cost && !constraints.vertex_forbidden(graph.vertex_of(s), 0))
-            .collect();
-        first.sort_unstable();
-        first.dedup();
-        levels.push(first);
+        let MddScratch { mark, states, first } = scratch;
+        states.clear();
+        first.clear();
+        first.push(0);
+        states.extend(
+            starts
+                .iter()
+                .copied()
+                .filter(|&s| h[s as usize] <= cost && !constraints.vertex_forbidden(graph.vertex_of(s), 0)),
+        );
+        states.sort_unstable();
+        states.dedup();
+        first.push(states.len());
         // Forward: every state reachable at t from which the goal can still be reached by `cost`.
         for t in 1..=cost {
-            let mut next = Vec::new();
-            for &a in &levels[t as usize - 1] {
+            let (lo, hi) = (first[t as usize - 1], first[t as usize]);
+            for i in lo..hi {
+                let a = states[i];
                 let u = graph.vertex_of(a);
                 let succ = graph.successors(a);
                 for k in 0..=succ.len() {
@@ -70,45 +95,51 @@ impl Mdd {
                         continue;
                     }
                     mark[b as usize] = t;
-                    next.push(b);
+                    states.push(b);
                 }
             }
-            for &b in &next {
+            for &b in &states[hi..] {
                 mark[b as usize] = u32::MAX;
             }
-            next.sort_unstable();
-            levels.push(next);
+            states[hi..].sort_unstable();
+            first.push(states.len());
         }
         // Backward: keep only states with a kept successor.
         for t in (0..cost).rev() {
-            let (lo, hi) = levels.split_at_mut(t as usize + 1);
-            let here = &mut lo[t as usize];
-            let next = &hi[0];
-            for &b in next {
-                mark[b as usize] = t;
+            let (lo, mid, hi) = (first[t as usize], first[t as usize + 1], first[t as usize + 2]);
+            for &b in &states[mid..hi] {
+                if b != DEAD {
+                    mark[b as usize] = t;
+                }
             }
-            here.retain(|&a| {
-                let u = graph.vertex_of(a);
-                let succ = graph.successors(a);
-                (0..=succ.len()).any(|k| {
-                    let b = if k == succ.len() { a } else { succ[k] };
+            for a in &mut states[lo..mid] {
+                let u = graph.vertex_of(*a);
+                let succ = graph.successors(*a);
+                let kept = (0..=succ.len()).any(|k| {
+                    let b = if k == succ.len() { *a } else { succ[k] };
                     mark[b as usize] == t && !constraints.move_forbidden(u, graph.vertex_of(b), t + 1)
-                })
-            });
-            for &b in next {
-                mark[b as usize] = u32::MAX;
+                });
+                if !kept {
+                    *a = DEAD;
+                }
+            }
+            for &b in &states[mid..hi] {
+                if b != DEAD {
+                    mark[b as usize] = u32::MAX;
+                }
             }
         }
-        debug_assert!(levels[cost as usize].iter().all(|&s| graph.vertex_of(s) == goal));
-        let single = levels
-            .iter()
-            .map(|l| match l.split_first() {
-                Some((&s, rest)) if rest.iter().all(|&r| graph.vertex_of(r) == graph.vertex_of(s)) => {
-                    graph.vertex_of(s)
+        let single = first
+            .windows(2)
+            .map(|w| {
+                let mut level = states[w[0]..w[1]].iter().filter(|&&s| s != DEAD).map(|&s| graph.vertex_of(s));
+                match level.next() {
+                    Some(v) if level.all(|u| u == v) => v,
+                    _ => NOT_SINGLE,
                 }
-                _ => NOT_SINGLE,
             })
-            .collect();
+            .collect::<Vec<VertexId>>();
+        debug_assert_eq!(single[cost as usize], goal);
         Mdd { single }
     }
 

@@ -811,9 +811,9 @@ impl<'s, 'a> Cbs<'s, 'a> {
         } else {
             c.split()
         };
-        // Not a target split: the m2u range split where it applies.
-        if split == c.split() {
-            if let Some(range) = crate::m2u_split::range_split(c) {
+        // An m2u enter-occupied conflict that is not a target conflict: the range split.
+        if let Some(range) = crate::m2u_split::range_split(c) {
+            if split == c.split() {
                 return range;
             }
         }

@@ -1,103 +1,167 @@
 //! Multi-valued decision diagrams (Sharon et al. 2013, "The increasing cost tree search for
 //! optimal multi-agent pathfinding", AIJ 195): for one agent, a cost c and its constraints, the
-//! vertices that some path of cost exactly c satisfying the constraints visits at each time.
+//! states that some path of cost exactly c satisfying the constraints visits at each time.
 //!
 //! ICBS (Boyarski et al. 2015, "ICBS: Improved Conflict-Based Search Algorithm for Multi-Agent
 //! Pathfinding", IJCAI) uses them to classify conflicts: a constraint on an agent raises its cost
 //! exactly when every optimal path of the agent is at the constrained vertex (or takes the
-//! constrained edge) at that time, i.e. when the MDD has width one there.
+//! constrained edge) at that time. Constraints are on vertices while the MDD is over the motion
+//! model's states ([`StateGraph`]; with rotations a state is a (vertex, heading)), so the test is
+//! on the projection: a level is a *singleton* when all its states stand on one vertex (on the
+//! plain grid, when it has width one). This keeps the classification exact with several states
+//! per vertex: a vertex constraint at t removes every optimal path exactly when every state of
+//! level t stands on the constrained vertex, and an edge constraint when the levels t - 1 and t
+//! stand on its two ends. Several start states (free start headings) make level 0 hold all the
+//! start states from which the cost is reached.
+//!
+//! Only what the classification needs is kept once the MDD is built: per level, the one vertex
+//! of a singleton level (a few bytes per level, and one allocation per MDD, so that the many
+//! MDDs of a large constraint tree are cheap to hold and to free). The levels are built in
+//! scratch space reused between builds ([`MddScratch`]).
 
 use crate::constraints::ConstraintTable;
-use crate::graph::Graph;
+use crate::state_graph::{StateGraph, StateId};
 use ozomapf_core::VertexId;
 
-/// The levels of an MDD: `levels[t]` lists the vertices at time t, sorted. After the last level
-/// the agent rests at its goal.
+const NOT_SINGLE: VertexId = VertexId::MAX;
+
+/// An MDD, as much of it as ICBS needs: `single[t]` is the one vertex all states of level t
+/// stand on (`NOT_SINGLE`: several). After the last level the agent rests at its goal.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Mdd {
-    levels: Vec<Vec<VertexId>>,
+    single: Vec<VertexId>,
+}
+
+/// Scratch space for [`Mdd::build`], reused between builds so that a build allocates only the
+/// MDD it returns.
+#[derive(Clone, Debug, Default)]
+pub struct MddScratch {
+    /// Per state: the level it was last marked at (`u32::MAX`: none); left all `u32::MAX`.
+    mark: Vec<u32>,
+    /// The levels' states, one level after the other (removed ones set to `DEAD`).
+    states: Vec<StateId>,
+    /// Level t is `states[first[t]..first[t + 1]]`.
+    first: Vec<usize>,
+}
+
+const DEAD: StateId = StateId::MAX;
+
+impl MddScratch {
+    /// Scratch space for a graph of `num_states` states.
+    pub fn new(num_states: usize) -> MddScratch {
+        MddScratch { mark: vec![u32::MAX; num_states], ..MddScratch::default() }
+    }
 }
 
 impl Mdd {
-    /// Builds the MDD of all paths from `start` to `goal` of cost `cost` (last arrival at the goal
-    /// at `cost`) satisfying `constraints`, with `h` the distances to the goal. `cost` must be
-    /// the agent's optimal cost under the constraints (so the goal is free after `cost`).
-    /// `mark` is scratch space of one entry per vertex, all `u32::MAX`, left so.
+    /// Builds the MDD of all paths from one of `starts` to `goal` of cost `cost` (last arrival at
+    /// the goal at `cost`) satisfying `constraints`, with `h` the distances to the goal. `cost`
+    /// must be the agent's optimal cost under the constraints (so the goal is free after `cost`).
     pub fn build(
-        graph: &Graph,
-        start: VertexId,
+        graph: &StateGraph,
+        starts: &[StateId],
         goal: VertexId,
         h: &[u32],
         constraints: &ConstraintTable,
         cost: u32,
-        mark: &mut [u32],
+        scratch: &mut MddScratch,
     ) -> Mdd {
-        let mut levels: Vec<Vec<VertexId>> = Vec::with_capacity(cost as usize + 1);
-        levels.push(vec![start]);
-        // Forward: every vertex reachable at t from which the goal can still be reached by `cost`.
+        let MddScratch { mark, states, first } = scratch;
+        states.clear();
+        first.clear();
+        first.push(0);
+        states.extend(
+            starts
+                .iter()
+                .copied()
+                .filter(|&s| h[s as usize] <= cost && !constraints.vertex_forbidden(graph.vertex_of(s), 0)),
+        );
+        states.sort_unstable();
+        states.dedup();
+        first.push(states.len());
+        // Forward: every state reachable at t from which the goal can still be reached by `cost`.
         for t in 1..=cost {
-            let mut next = Vec::new();
-            for &u in &levels[t as usize - 1] {
-                let nbrs = graph.neighbours(u);
-                for k in 0..=nbrs.len() {
-                    let v = if k == nbrs.len() { u } else { nbrs[k] };
-                    if h[v as usize] == u32::MAX || t + h[v as usize] > cost || mark[v as usize] == t {
+            let (lo, hi) = (first[t as usize - 1], first[t as usize]);
+            for i in lo..hi {
+                let a = states[i];
+                let u = graph.vertex_of(a);
+                let succ = graph.successors(a);
+                for k in 0..=succ.len() {
+                    let b = if k == succ.len() { a } else { succ[k] };
+                    if h[b as usize] == u32::MAX || t + h[b as usize] > cost || mark[b as usize] == t {
                         continue;
                     }
-                    if constraints.move_forbidden(u, v, t) {
+                    if constraints.move_forbidden(u, graph.vertex_of(b), t) {
                         continue;
                     }
-                    mark[v as usize] = t;
-                    next.push(v);
+                    mark[b as usize] = t;
+                    states.push(b);
                 }
             }
-            for &v in &next {
-                mark[v as usize] = u32::MAX;
+            for &b in &states[hi..] {
+                mark[b as usize] = u32::MAX;
             }
-            next.sort_unstable();
-            levels.push(next);
+            states[hi..].sort_unstable();
+            first.push(states.len());
         }
-        // Backward: keep only vertices with a kept successor.
+        // Backward: keep only states with a kept successor.
         for t in (0..cost).rev() {
-            let (lo, hi) = levels.split_at_mut(t as usize + 1);
-            let here = &mut lo[t as usize];
-            let next = &hi[0];
-            for &v in next {
-                mark[v as usize] = t;
+            let (lo, mid, hi) = (first[t as usize], first[t as usize + 1], first[t as usize + 2]);
+            for &b in &states[mid..hi] {
+                if b != DEAD {
+                    mark[b as usize] = t;
+                }
             }
-            here.retain(|&u| {
-                let nbrs = graph.neighbours(u);
-                (0..=nbrs.len()).any(|k| {
-                    let v = if k == nbrs.len() { u } else { nbrs[k] };
-                    mark[v as usize] == t && !constraints.move_forbidden(u, v, t + 1)
-                })
-            });
-            for &v in next {
-                mark[v as usize] = u32::MAX;
+            for a in &mut states[lo..mid] {
+                let u = graph.vertex_of(*a);
+                let succ = graph.successors(*a);
+                let kept = (0..=succ.len()).any(|k| {
+                    let b = if k == succ.len() { *a } else { succ[k] };
+                    mark[b as usize] == t && !constraints.move_forbidden(u, graph.vertex_of(b), t + 1)
+                });
+                if !kept {
+                    *a = DEAD;
+                }
+            }
+            for &b in &states[mid..hi] {
+                if b != DEAD {
+                    mark[b as usize] = u32::MAX;
+                }
             }
         }
-        debug_assert_eq!(levels[cost as usize], vec![goal]);
-        Mdd { levels }
+        let single = first
+            .windows(2)
+            .map(|w| {
+                let mut level = states[w[0]..w[1]].iter().filter(|&&s| s != DEAD).map(|&s| graph.vertex_of(s));
+                match level.next() {
+                    Some(v) if level.all(|u| u == v) => v,
+                    _ => NOT_SINGLE,
+                }
+            })
+            .collect::<Vec<VertexId>>();
+        debug_assert_eq!(single[cost as usize], goal);
+        Mdd { single }
     }
 
-    /// The only vertex at time `t` when the MDD has width one there (after the last level the
-    /// agent is at its goal), else `None`.
+    /// The only vertex the agent can be at at time `t` when all states of level t stand on one
+    /// vertex (after the last level the agent is at its goal), else `None`.
+    #[inline]
     pub fn singleton(&self, t: u32) -> Option<VertexId> {
-        let level = &self.levels[(t as usize).min(self.levels.len() - 1)];
-        (level.len() == 1).then(|| level[0])
+        let v = self.single[(t as usize).min(self.single.len() - 1)];
+        (v != NOT_SINGLE).then_some(v)
     }
 
     /// An estimate of the heap memory the MDD holds, bytes.
     pub fn heap_bytes(&self) -> u64 {
-        self.levels.iter().map(|l| 24 + 4 * l.capacity() as u64).sum()
+        4 * self.single.capacity() as u64
     }
 
     /// Number of levels (cost + 1).
     pub fn len(&self) -> usize {
-        self.levels.len()
+        self.single.len()
     }
 
     pub fn is_empty(&self) -> bool {
-        self.levels.is_empty()
+        self.single.is_empty()
     }
 }

@@ -129,3 +129,25 @@ def test_program_reflex_forms(tmp_path: Path) -> None:
     r = cli("program", "reflex", "--wait-for-flash", "-o", str(tmp_path / "r.ozocode"))
     assert r.returncode == 0, r.stderr
     assert "controls_whileUntil" in (tmp_path / "r.ozocode").read_text()
+
+
+@pytest.mark.parametrize("semantics", ["standard", "m2u"])
+def test_program_primitives_for_the_paper_maps(tmp_path: Path, semantics: str) -> None:
+    """The paper's experiment maps all get their per-robot programs (the rotation-aware solver
+    runs the one ICBS: snake and swap solve in seconds, not beyond 10 s as before), and each
+    program's moves, replayed in the interpreter, are its robot's plan: one line following per
+    move, one rotation per turn."""
+    for name in ["snake", "swap", "rotation", "ordering"]:
+        out = tmp_path / f"{name}-{semantics}"
+        r = cli("program", "primitives", name, "--semantics", semantics, "--time-limit", "60", "-o", str(out))
+        assert r.returncode == 0, (name, r.stderr)
+        plan = solve_with_rotations(ozomapf.load_instance(name), semantics).plan
+        assert plan is not None
+        headings = _core.plan_headings(plan)
+        assert headings is not None
+        for path, heads, agent in zip(plan.paths, headings, plan.names, strict=True):
+            trace = _core.interpret_program((out / f"{agent}.ozocode").read_text(), ["red"], 1000, 5000)
+            moves = sum(1 for a, b in itertools.pairwise(path) if a != b)
+            turns = sum(1 for a, b in itertools.pairwise(heads) if a != b)
+            assert sum(1 for k, _, _ in trace if k == "follow_line") == moves, (name, agent)
+            assert sum(1 for k, _, _ in trace if k == "rotate") == turns, (name, agent)

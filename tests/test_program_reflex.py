@@ -7,22 +7,20 @@
   robot are followed through the API's type annotations (``evo.data`` is an
   ``EvoVirtualMemory``, its ``surface_color`` a region whose ``read()`` gives a ``Sample`` with
   ``.value``, ...).
-- Stand-in run: the ``.py`` runs against a small stand-in for that API that answers like the
-  interpreter's scripted mock robot; its action sequence equals the ``.ozocode`` form's in the
-  program interpreter (``_core.interpret_program``).
+- Stand-in run: the ``.py`` runs through the twin's stand-in for that API
+  (``ozomapf.twin.evo_standin.EvoProgram``) against a view that answers like the interpreter's
+  scripted mock robot; its action sequence equals the ``.ozocode`` form's in the program
+  interpreter (``_core.interpret_program``). (``tests/test_twin_python_program.py`` runs both
+  forms in the twin itself.)
 """
 
 from __future__ import annotations
 
 import ast
 import asyncio
-import enum
 import json
-import math
-import runpy
 import subprocess
 import sys
-import types
 from pathlib import Path
 from typing import Any
 
@@ -30,6 +28,7 @@ import pytest
 
 import ozomapf
 from ozomapf import _core
+from ozomapf.twin.evo_standin import EvoProgram
 
 API = json.loads((Path(__file__).parent / "data" / "ozobot_evo_0.3.2_api.json").read_text())
 CLASSES: dict[str, Any] = API["classes"]
@@ -205,120 +204,63 @@ def test_primitive_programs_in_python_use_only_the_api() -> None:
     assert {"Evo.rotate", "Evo.follow_line", "Evo.data"} <= used
 
 
-# The stand-in: the API's shape, answering like the interpreter's scripted robot.
+# The scripted robot of ``_core.interpret_program``, as a view for the twin's stand-in.
 
 
-class Enough(Exception):
-    """The stand-in has recorded as many actions as asked."""
+class ScriptedView:
+    """What ``EvoProgram.step`` reads, answering like the interpreter's scripted robot: after k
+    timed actions the surface shows ``colors[k % len]``; after j line followings there is a way
+    straight while j < segments."""
 
-
-class StandInDirection(enum.Flag):
-    BACKWARD = enum.auto()
-    LEFT = enum.auto()
-    RIGHT = enum.auto()
-    STRAIGHT = enum.auto()
-
-
-class StandInColor:
-    def __init__(self, name: str) -> None:
-        self.name = name
-
-    def __eq__(self, other: object) -> bool:
-        return isinstance(other, StandInColor) and other.name == self.name
-
-    def __hash__(self) -> int:
-        return hash(self.name)
-
-
-class NamedColorStandIn:
-    BLACK = StandInColor("black")
-    RED = StandInColor("red")
-    GREEN = StandInColor("green")
-    BLUE = StandInColor("blue")
-    WHITE = StandInColor("white")
-
-
-class Sample:
-    def __init__(self, value: Any) -> None:
-        self.value = value
-
-
-WORDS = {
-    StandInDirection.STRAIGHT: "straight",
-    StandInDirection.LEFT: "left",
-    StandInDirection.RIGHT: "right",
-    StandInDirection.BACKWARD: "backward",
-}
-
-
-class StandInRobot:
-    """After k timed actions the surface shows colors[k % len]; after j line followings there is
-    a way straight while j < segments (the rule of ``_core.interpret_program``)."""
-
-    def __init__(self, colors: list[str], segments: int, max_actions: int) -> None:
-        self.colors, self.segments, self.max_actions = colors, segments, max_actions
-        self.trace: list[tuple[str, float, str]] = []
+    def __init__(self, colors: list[str], segments: int) -> None:
+        self.colors, self.segments = colors, segments
+        self.actions = 0
         self.follows = 0
         self.speed = 0.0
-        robot = self
+        self.direction = "forward"
 
-        class Speed:
-            async def write(self, v: float) -> None:
-                robot.speed = float(v)
+    def surface_color(self) -> str:
+        return self.colors[self.actions % len(self.colors)]
 
-        class Surface:
-            async def read(self) -> Sample:
-                return Sample(StandInColor(robot.colors[len(robot.trace) % len(robot.colors)]))
+    def way_available(self, direction: str) -> bool:
+        return direction == "forward" and self.follows < self.segments
 
-        self.data = types.SimpleNamespace(line_following_speed=Speed(), surface_color=Surface())
+    def set_line_follow_speed(self, speed_mm_s: float) -> None:
+        self.speed = speed_mm_s
 
-    def _record(self, entry: tuple[str, float, str]) -> None:
-        self.trace.append(entry)
-        if len(self.trace) >= self.max_actions:
-            raise Enough
-
-    async def follow_line(self, direction: StandInDirection) -> StandInDirection:
-        self.follows += 1
-        self._record(("follow_line", self.speed, WORDS[direction]))
-        return StandInDirection.STRAIGHT if self.follows < self.segments else StandInDirection(0)
-
-    async def rotate(self, angle_deg: float, angular_speed_degps: float) -> None:
-        self._record(("rotate", float(angle_deg), f"{angular_speed_degps * math.pi * TRACK_MM / 360:.6f}"))
-
-    async def move(self, distance_mm: float, speed_mmps: float) -> None:
-        self._record(("move", float(distance_mm), f"{speed_mmps}"))
-
-    async def set_velocity(self, linear_mmps: float, angular_degps: float, duration_s: float) -> None:
-        assert (linear_mmps, angular_degps, duration_s) == (0, 0, 0)
-        self._record(("stop", 0.0, ""))
-
-    async def sleep(self, t: float) -> None:
-        self._record(("delay", float(t), ""))
+    def choose_direction(self, direction: str) -> None:
+        self.direction = direction
 
 
-def run_in_stand_in(path: Path, robot: StandInRobot, monkeypatch: pytest.MonkeyPatch) -> list[tuple[str, float, str]]:
-    class EvoHandle:
-        async def __aenter__(self) -> StandInRobot:
-            return robot
+WORDS = {"forward": "straight", "left": "left", "right": "right", "backward": "backward"}
 
-        async def __aexit__(self, *exc: object) -> None:
-            return None
 
-    evo_mod = types.ModuleType("ozobot.evo")
-    evo_mod.EvoHandle = EvoHandle  # type: ignore[attr-defined]
-    lf_mod = types.ModuleType("ozobot.linefollower")
-    lf_mod.Direction = StandInDirection  # type: ignore[attr-defined]
-    lf_mod.NamedColor = NamedColorStandIn  # type: ignore[attr-defined]
-    monkeypatch.setitem(sys.modules, "ozobot", types.ModuleType("ozobot"))
-    monkeypatch.setitem(sys.modules, "ozobot.evo", evo_mod)
-    monkeypatch.setitem(sys.modules, "ozobot.linefollower", lf_mod)
-    monkeypatch.setattr(asyncio, "sleep", robot.sleep)
-    try:
-        runpy.run_path(str(path), run_name="__main__")
-        robot.trace.append(("finished", 0.0, ""))
-    except Enough:
-        pass
-    return robot.trace
+def run_in_stand_in(path: Path, colors: list[str], segments: int, max_actions: int) -> list[tuple[str, float, str]]:
+    """The actions the file takes through the twin's ozobot-evo stand-in, in the interpreter's
+    trace form."""
+    program = EvoProgram.from_file(path)
+    view = ScriptedView(colors, segments)
+    trace: list[tuple[str, float, str]] = []
+    while len(trace) < max_actions:
+        action = program.step(view)
+        kind = action[0]
+        if kind == "finished":
+            trace.append(("finished", 0.0, ""))
+            break
+        if kind == "follow_line":
+            view.follows += 1
+            trace.append(("follow_line", view.speed, WORDS[view.direction]))
+        elif kind == "rotate":
+            trace.append(("rotate", float(action[1]), f"{action[2]:.6f}"))
+        elif kind == "move":
+            trace.append(("move", float(action[1]), f"{action[2]}"))
+        elif kind == "stop":
+            trace.append(("stop", 0.0, ""))
+        else:
+            assert kind == "delay", action
+            trace.append(("delay", float(action[1]), ""))
+        view.actions += 1
+    return trace
 
 
 def normalised(trace: list[tuple[str, float, str]]) -> list[tuple[str, float, str]]:
@@ -339,7 +281,7 @@ def normalised(trace: list[tuple[str, float, str]]) -> list[tuple[str, float, st
     ],
 )
 def test_the_python_form_acts_like_the_ozocode_form(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, flash: bool, colors: list[str], segments: int
+    tmp_path: Path, flash: bool, colors: list[str], segments: int
 ) -> None:
     py = tmp_path / "reflex.py"
     oz = tmp_path / "reflex.ozocode"
@@ -352,7 +294,7 @@ def test_the_python_form_acts_like_the_ozocode_form(
         )
     n = 40
     expected = _core.interpret_program(oz.read_text(), colors, segments, n)
-    got = run_in_stand_in(py, StandInRobot(colors, segments, n), monkeypatch)
+    got = run_in_stand_in(py, colors, segments, n)
     assert normalised(got) == normalised(expected)
     kinds = {k for k, _, _ in expected}
     assert "follow_line" in kinds and "stop" in kinds
@@ -360,7 +302,7 @@ def test_the_python_form_acts_like_the_ozocode_form(
     assert speeds <= {37.0, 30.0, 23.0, 21.0} and len(speeds) >= min(2, len(set(colors)))
 
 
-def test_primitive_programs_act_alike_in_both_forms(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_primitive_programs_act_alike_in_both_forms(tmp_path: Path) -> None:
     instance = ozomapf.load_instance("3x3_2a")
     from ozomapf.cli.program import solve_with_rotations
 
@@ -373,6 +315,6 @@ def test_primitive_programs_act_alike_in_both_forms(tmp_path: Path, monkeypatch:
         expected = _core.interpret_program(oz[name], ["red"], 100, 500)
         path = tmp_path / f"{name}.py"
         path.write_text(py[name])
-        got = run_in_stand_in(path, StandInRobot(["red"], 100, 500), monkeypatch)
+        got = run_in_stand_in(path, ["red"], 100, 500)
         assert normalised(got) == normalised(expected)
         assert expected[-1][0] == "finished"

@@ -128,8 +128,11 @@ impl LowLevel {
         let width = n + graph.states_per_vertex() as usize;
         let need = (cap as usize + 1) * width;
         if self.best.len() < need {
-            self.best.resize(need, 0);
-            self.best_stamp.resize(need, 0);
+            // Fresh zeroed tables (not `resize`): the allocator hands out untouched zero pages,
+            // so a large map costs only the pages a search visits. A stamp of 0 is never current.
+            let grown = need.max(self.best.len() + self.best.len() / 2);
+            self.best = vec![0; grown];
+            self.best_stamp = vec![0; grown];
         }
         self.stamp = self.stamp.wrapping_add(1);
         if self.stamp == 0 {

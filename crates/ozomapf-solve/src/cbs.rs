@@ -31,7 +31,7 @@
 //! popped is optimal, and the f of the node popped last is a lower bound on the optimal cost.
 
 use crate::avoidance::AvoidanceTable;
-use crate::conflicts::{Conflict, ConflictFinder};
+use crate::conflicts::{Conflict, ConflictFinder, ConflictKind};
 use crate::constraints::{Constraint, ConstraintTable};
 use crate::graph::Graph;
 use crate::hashing::FxHashMap;
@@ -40,6 +40,7 @@ use crate::low_level::{LowLevel, Query, Search};
 use crate::mdd::Mdd;
 use crate::open::{Open, OpenEntry};
 use crate::outcome::{NoPlanReason, SolveOptions, SolveOutcome, SolveStats};
+use crate::rectangle;
 use crate::vertex_cover::{min_vertex_cover, min_weighted_vertex_cover};
 use ozomapf_core::{AgentPath, Instance, Plan, Semantics, SolverInfo, VertexId};
 use std::rc::Rc;
@@ -93,6 +94,8 @@ pub struct CbsConfig {
     pub heuristic: Heuristic,
     /// Target reasoning (see [`crate::conflicts`]): sound in both semantics.
     pub targets: bool,
+    /// Rectangle reasoning (see [`crate::rectangle`]): sound in both semantics.
+    pub rectangles: bool,
     /// The suboptimality bound w >= 1: 1 is optimal CBS; above, the high level is a focal search
     /// (see [`crate::open`]) and the plan costs at most w times the lower bound it reports.
     pub suboptimality: f64,
@@ -144,6 +147,7 @@ impl Default for CbsConfig {
         CbsConfig {
             heuristic: Heuristic::default(),
             targets: true,
+            rectangles: true,
             suboptimality: 1.0,
             objective: Objective::Soc,
             k_robust: 0,
@@ -187,6 +191,34 @@ enum Cardinality {
     NonCardinal,
 }
 
+impl Cardinality {
+    /// Higher is split on first.
+    fn rank(self) -> u8 {
+        match self {
+            Cardinality::Cardinal => 2,
+            Cardinality::SemiCardinal => 1,
+            Cardinality::NonCardinal => 0,
+        }
+    }
+}
+
+/// Which reasoning a split comes from. Among conflicts of one cardinality, CBSH2-RTC splits first
+/// on target, then corridor, then rectangle, then plain conflicts (Li et al. 2021, AIJ).
+#[derive(Copy, Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum SplitKind {
+    Plain,
+    Rectangle,
+    Target,
+}
+
+/// A conflict's best split with its cardinality.
+#[derive(Copy, Clone, Debug)]
+struct Classified {
+    class: Cardinality,
+    kind: SplitKind,
+    split: [(usize, Constraint); 2],
+}
+
 /// How a (sub-)search ended.
 enum Ended {
     Solved {
@@ -210,6 +242,7 @@ struct Cbs<'s, 'a> {
     base: Vec<Vec<Constraint>>,
     heuristic: Heuristic,
     targets: bool,
+    rectangles: bool,
     objective: Objective,
     k_robust: u32,
     node_limit: Option<u64>,
@@ -291,6 +324,7 @@ fn stats_json(s: &SolveStats) -> serde_json::Map<String, serde_json::Value> {
     m.insert("low_level_calls".into(), s.low_level_calls.into());
     m.insert("time_s".into(), s.time_s.into());
     m.insert("lower_bound".into(), s.lower_bound.into());
+    m.insert("rectangle_splits".into(), s.rectangle_splits.into());
     m
 }
 
@@ -350,6 +384,7 @@ impl<'s, 'a> Cbs<'s, 'a> {
                 Heuristic::Zero
             },
             targets: config.targets && config.k_robust == 0,
+            rectangles: config.rectangles && config.k_robust == 0,
             objective: config.objective,
             k_robust: config.k_robust,
             bytes: 0,
@@ -446,7 +481,8 @@ impl<'s, 'a> Cbs<'s, 'a> {
             let conflicts = std::mem::take(&mut self.tree[id as usize].conflicts);
             // The list is freed with this node's expansion (or counted again if it is stored back).
             self.bytes = self.bytes.saturating_sub(conflict_bytes(&conflicts));
-            let classes: Vec<Cardinality> = conflicts.iter().map(|c| self.cardinality(&locs, &paths, c)).collect();
+            let classified: Vec<Classified> = conflicts.iter().map(|c| self.classify(&locs, &paths, c)).collect();
+            let classes: Vec<Cardinality> = classified.iter().map(|c| c.class).collect();
             if self.tree[id as usize].h.is_none() {
                 let h = match self.heuristic {
                     Heuristic::Cg => self.cg(&conflicts, &classes),
@@ -466,15 +502,17 @@ impl<'s, 'a> Cbs<'s, 'a> {
                     continue;
                 }
             }
-            let pick = classes
-                .iter()
-                .position(|k| *k == Cardinality::Cardinal)
-                .or_else(|| classes.iter().position(|k| *k == Cardinality::SemiCardinal))
+            // The earliest of the conflicts of the highest (cardinality, kind).
+            let pick = (0..classified.len())
+                .max_by_key(|&i| (classified[i].class.rank(), classified[i].kind, std::cmp::Reverse(i)))
                 .unwrap_or(0);
-            let conflict = conflicts[pick];
+            let chosen = classified[pick];
+            if chosen.kind == SplitKind::Rectangle {
+                self.stats.rectangle_splits += 1;
+            }
             self.stats.expanded += 1;
             let mut children = Vec::with_capacity(2);
-            for (agent, constraint) in self.split_of(&paths, &conflict) {
+            for (agent, constraint) in chosen.split {
                 last_agent = self.agents[agent];
                 self.load_constraints(id, agent);
                 self.table.add(constraint);
@@ -605,7 +643,12 @@ impl<'s, 'a> Cbs<'s, 'a> {
             base.push(cs);
         }
         let sum = cost_of(&paths[a]) + cost_of(&paths[b]);
-        let config = CbsConfig { heuristic: Heuristic::Cg, targets: self.targets, ..CbsConfig::default() };
+        let config = CbsConfig {
+            heuristic: Heuristic::Cg,
+            targets: self.targets,
+            rectangles: self.rectangles,
+            ..CbsConfig::default()
+        };
         let mut sub = Cbs::new(self.sh, vec![self.agents[a], self.agents[b]], base, &config, Some(PAIR_NODE_LIMIT));
         let ended = sub.run();
         let sub_stats = sub.stats();
@@ -698,6 +741,7 @@ impl<'s, 'a> Cbs<'s, 'a> {
             // after its last level, so the levels up to the last one are enough).
             Constraint::VertexFrom { v, t } => (t as usize..mdd.len()).any(|s| mdd.singleton(s as u32) == Some(v)),
             Constraint::Range { v, t0, t1 } => (t0..=t1).any(|s| mdd.singleton(s) == Some(v)),
+            Constraint::Barrier { .. } => c.barrier_cells().any(|(v, t)| mdd.singleton(t) == Some(v)),
         }
     }
 
@@ -720,8 +764,34 @@ impl<'s, 'a> Cbs<'s, 'a> {
         }
     }
 
-    fn cardinality(&mut self, locs: &[PathLoc], paths: &[Path], c: &Conflict) -> Cardinality {
-        let [(a, ca), (b, cb)] = self.split_of(paths, c);
+    /// The split CBS uses for `c` and its cardinality: the plain (or target) split, or a rectangle
+    /// split (see [`crate::rectangle`]) when that one is at least as cardinal.
+    fn classify(&mut self, locs: &[PathLoc], paths: &[Path], c: &Conflict) -> Classified {
+        let split = self.split_of(paths, c);
+        let class = self.cardinality(locs, split);
+        let kind = if split == c.split() { SplitKind::Plain } else { SplitKind::Target };
+        if self.rectangles && kind == SplitKind::Plain && class != Cardinality::Cardinal {
+            if let ConflictKind::Vertex { v } = c.kind {
+                let (ma, mb) = (self.mdd(locs[c.a]), self.mdd(locs[c.b]));
+                let side = |agent: usize, mdd| rectangle::Side { agent, path: &paths[agent][..], mdd };
+                let width = self.sh.instance.grid.width();
+                if let Some(r) = rectangle::find(width, v, c.t, &side(c.a, &ma), &side(c.b, &mb)) {
+                    let rclass = match r.raises {
+                        [true, true] => Cardinality::Cardinal,
+                        [false, false] => Cardinality::NonCardinal,
+                        _ => Cardinality::SemiCardinal,
+                    };
+                    if rclass.rank() >= class.rank() {
+                        return Classified { class: rclass, kind: SplitKind::Rectangle, split: r.split };
+                    }
+                }
+            }
+        }
+        Classified { class, kind, split }
+    }
+
+    fn cardinality(&mut self, locs: &[PathLoc], split: [(usize, Constraint); 2]) -> Cardinality {
+        let [(a, ca), (b, cb)] = split;
         match (self.raises_cost(locs[a], ca), self.raises_cost(locs[b], cb)) {
             (true, true) => Cardinality::Cardinal,
             (false, false) => Cardinality::NonCardinal,

@@ -23,9 +23,23 @@ pub enum Constraint {
     /// The agent must not be at `v` at any time in `t0..=t1` (a range constraint of K-robust CBS,
     /// Atzmon et al. 2018).
     Range { v: VertexId, t0: u32, t1: u32 },
+    /// A barrier of rectangle reasoning (see [`crate::rectangle`]): for each bit k set in `mask`,
+    /// the agent must not be at vertex `v + k * stride` at time `t + k`.
+    Barrier { v: VertexId, stride: i32, t: u32, mask: u64 },
 }
 
 impl Constraint {
+    /// The (vertex, time) pairs a [`Constraint::Barrier`] forbids (none for other constraints).
+    pub fn barrier_cells(&self) -> impl Iterator<Item = (VertexId, u32)> + '_ {
+        let (v, stride, t, mask) = match *self {
+            Constraint::Barrier { v, stride, t, mask } => (v, stride, t, mask),
+            _ => (0, 0, 0, 0),
+        };
+        (0..64u32)
+            .filter(move |k| mask >> k & 1 == 1)
+            .map(move |k| ((v as i64 + k as i64 * stride as i64) as VertexId, t + k))
+    }
+
     /// The time step the constraint is about (the arrival time for an edge).
     pub fn time(&self) -> u32 {
         match *self {
@@ -34,6 +48,7 @@ impl Constraint {
             | Constraint::FinishAfter { t }
             | Constraint::VertexFrom { t, .. }
             | Constraint::Range { t1: t, .. } => t,
+            Constraint::Barrier { t, mask, .. } => t + (63 - mask.leading_zeros().min(63)),
         }
     }
 }
@@ -85,6 +100,11 @@ impl ConstraintTable {
             }
             Constraint::Range { v, t0, t1 } => {
                 for t in t0..=t1 {
+                    self.add(Constraint::Vertex { v, t });
+                }
+            }
+            Constraint::Barrier { .. } => {
+                for (v, t) in c.barrier_cells() {
                     self.add(Constraint::Vertex { v, t });
                 }
             }

@@ -9,7 +9,7 @@
 //! Results are deterministic: the same instance and options give the same plan.
 //!
 //! Files, one concept each: [`constraints`] (constraints and the per-agent table),
-//! [`conflicts`] (detection and sound splits), [`low_level`] (space-time A*), [`heuristics`]
+//! [`conflicts`] (detection and sound splits), [`rectangle`] (rectangle reasoning), [`low_level`] (space-time A*), [`heuristics`]
 //! (BFS distances), [`avoidance`] (conflict-avoidance table), [`mdd`] (MDDs for ICBS),
 //! [`vertex_cover`] (CG/WDG covers), [`cbs`] (the high level), [`brute_force`] (the reference).
 
@@ -25,6 +25,7 @@ pub mod low_level;
 pub mod mdd;
 mod open;
 pub mod outcome;
+pub mod rectangle;
 pub mod rotation;
 pub mod vertex_cover;
 

@@ -87,6 +87,11 @@ impl Mdd {
         (level.len() == 1).then(|| level[0])
     }
 
+    /// True when some path of the MDD is at `v` at time `t` (`t` at most the MDD's cost).
+    pub fn contains(&self, t: u32, v: VertexId) -> bool {
+        self.levels.get(t as usize).is_some_and(|l| l.binary_search(&v).is_ok())
+    }
+
     /// An estimate of the heap memory the MDD holds, bytes.
     pub fn heap_bytes(&self) -> u64 {
         self.levels.iter().map(|l| 24 + 4 * l.capacity() as u64).sum()

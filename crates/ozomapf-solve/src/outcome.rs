@@ -26,6 +26,8 @@ pub struct SolveStats {
     pub time_s: f64,
     /// The best proven lower bound on the optimal cost.
     pub lower_bound: u64,
+    /// High-level splits on rectangle conflicts (see [`crate::rectangle`]).
+    pub rectangle_splits: u64,
 }
 
 /// Why no plan was found.

@@ -141,3 +141,97 @@ fn brute_force_known_cases() {
         assert_eq!(check_solved(inst, s, &out).0, c);
     }
 }
+
+/// A random instance on an open `w x h` grid (maybe one blocked tile, no walls) with `k` agents
+/// that start in the top-left half and end in the bottom-right half (mirrored at random): agents
+/// crossing diagonally form rectangle conflicts.
+fn open_instance(rng: &mut Rng, w: u32, h: u32, k: usize) -> ozomapf_core::Instance {
+    use ozomapf_core::{Agent, Cell, Grid, Instance};
+    let mut grid = Grid::open(w, h);
+    if rng.chance(50) {
+        grid.set_blocked(Cell::new(rng.range(0, w as u64 - 1) as i32, rng.range(0, h as u64 - 1) as i32), true);
+    }
+    let (flip_x, flip_y) = (rng.chance(50), rng.chance(50));
+    let cell = |x: i32, y: i32| {
+        Cell::new(if flip_x { w as i32 - 1 - x } else { x }, if flip_y { h as i32 - 1 - y } else { y })
+    };
+    let diagonal = (w + h) as i32 / 2 - 1;
+    let mut starts = Vec::new();
+    let mut goals = Vec::new();
+    for y in 0..h as i32 {
+        for x in 0..w as i32 {
+            let c = cell(x, y);
+            if !grid.is_free(c) {
+                continue;
+            }
+            if x + y < diagonal {
+                starts.push(c);
+            } else if x + y > diagonal {
+                goals.push(c);
+            }
+        }
+    }
+    rng.shuffle(&mut starts);
+    rng.shuffle(&mut goals);
+    let agents =
+        (0..k).map(|i| Agent { name: Instance::default_agent_name(i), start: starts[i], goal: goals[i] }).collect();
+    Instance { title: "open".into(), grid, agents }
+}
+
+/// Rectangle reasoning on open grids: it fires (the statistics count its splits), and CBS with
+/// it finds the brute-force optimum, in both semantics.
+#[test]
+fn rectangle_reasoning_fires_and_stays_optimal() {
+    use ozomapf_solve::{solve_with, CbsConfig};
+    for semantics in Semantics::ALL {
+        let mut rng = Rng::new(11);
+        let (mut checked, mut splits) = (0, 0);
+        while checked < 40 {
+            let (w, h) = (rng.range(4, 6) as u32, rng.range(4, 5) as u32);
+            let k = rng.range(2, 4) as usize;
+            let inst = open_instance(&mut rng, w, h, k);
+            let BruteForce::Optimal(c) = optimal_cost(&inst, semantics, MAX_STATES) else { continue };
+            let opts = SolveOptions { semantics, time_limit: Some(Duration::from_secs(30)), seed: 0 };
+            let out = solve_with(&inst, &opts, &CbsConfig::default());
+            let (cost, stats) = check_solved(&inst, semantics, &out);
+            assert_eq!(cost, c, "CBS with rectangles: {cost} != brute force {c} on {inst:?} under {semantics}");
+            splits += stats.rectangle_splits;
+            let plain = solve_with(&inst, &opts, &CbsConfig { rectangles: false, ..CbsConfig::default() });
+            let (plain_cost, plain_stats) = check_solved(&inst, semantics, &plain);
+            assert_eq!(plain_cost, c);
+            assert_eq!(plain_stats.rectangle_splits, 0);
+            checked += 1;
+        }
+        eprintln!("{semantics}: {splits} rectangle splits over {checked} instances");
+        assert!(splits > 0, "rectangle reasoning never fired under {semantics}");
+    }
+}
+
+/// The textbook rectangle (Li et al. 2019, Figure 1): two agents crossing a 4 x 4 grid on the
+/// same diagonals; one rectangle split resolves what takes plain CBS several.
+#[test]
+fn rectangle_known_case() {
+    use ozomapf_core::{Agent, Cell, Grid, Instance};
+    use ozomapf_solve::{solve_with, CbsConfig};
+    let agent = |i: usize, s: (i32, i32), g: (i32, i32)| Agent {
+        name: Instance::default_agent_name(i),
+        start: Cell::new(s.0, s.1),
+        goal: Cell::new(g.0, g.1),
+    };
+    let inst = Instance {
+        title: "rectangle".into(),
+        grid: Grid::open(4, 4),
+        agents: vec![agent(0, (0, 1), (3, 2)), agent(1, (1, 0), (2, 3))],
+    };
+    for semantics in Semantics::ALL {
+        let BruteForce::Optimal(c) = optimal_cost(&inst, semantics, 100_000) else { panic!("feasible") };
+        let opts = SolveOptions { semantics, ..SolveOptions::default() };
+        let (cost, stats) = check_solved(&inst, semantics, &solve_with(&inst, &opts, &CbsConfig::default()));
+        assert_eq!(cost, c);
+        let plain = solve_with(&inst, &opts, &CbsConfig { rectangles: false, ..CbsConfig::default() });
+        let (plain_cost, plain_stats) = check_solved(&inst, semantics, &plain);
+        assert_eq!(plain_cost, c);
+        eprintln!("{semantics}: cost {c}, {stats:?} / without rectangles {plain_stats:?}");
+        assert!(stats.rectangle_splits > 0, "no rectangle split under {semantics}");
+    }
+}

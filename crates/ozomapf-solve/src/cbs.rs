@@ -33,6 +33,7 @@
 use crate::avoidance::AvoidanceTable;
 use crate::conflicts::{Conflict, ConflictFinder, ConflictKind};
 use crate::constraints::{Constraint, ConstraintTable};
+use crate::corridor::{self, ArrivalScratch, CorridorCache};
 use crate::graph::Graph;
 use crate::hashing::FxHashMap;
 use crate::heuristics::Heuristics;
@@ -43,6 +44,7 @@ use crate::outcome::{NoPlanReason, SolveOptions, SolveOutcome, SolveStats};
 use crate::rectangle;
 use crate::vertex_cover::{min_vertex_cover, min_weighted_vertex_cover};
 use ozomapf_core::{AgentPath, Instance, Plan, Semantics, SolverInfo, VertexId};
+use std::cell::RefCell;
 use std::rc::Rc;
 use std::time::Instant;
 
@@ -64,6 +66,7 @@ struct Shared<'a> {
     starts: Vec<VertexId>,
     goals: Vec<VertexId>,
     deadline: Option<Instant>,
+    corridors: RefCell<CorridorCache>,
 }
 
 impl Shared<'_> {
@@ -96,6 +99,8 @@ pub struct CbsConfig {
     pub targets: bool,
     /// Rectangle reasoning (see [`crate::rectangle`]): sound in both semantics.
     pub rectangles: bool,
+    /// Corridor reasoning (see [`crate::corridor`]): sound in both semantics.
+    pub corridors: bool,
     /// The suboptimality bound w >= 1: 1 is optimal CBS; above, the high level is a focal search
     /// (see [`crate::open`]) and the plan costs at most w times the lower bound it reports.
     pub suboptimality: f64,
@@ -148,6 +153,7 @@ impl Default for CbsConfig {
             heuristic: Heuristic::default(),
             targets: true,
             rectangles: true,
+            corridors: true,
             suboptimality: 1.0,
             objective: Objective::Soc,
             k_robust: 0,
@@ -208,6 +214,7 @@ impl Cardinality {
 enum SplitKind {
     Plain,
     Rectangle,
+    Corridor,
     Target,
 }
 
@@ -243,6 +250,7 @@ struct Cbs<'s, 'a> {
     heuristic: Heuristic,
     targets: bool,
     rectangles: bool,
+    corridors: bool,
     objective: Objective,
     k_robust: u32,
     node_limit: Option<u64>,
@@ -250,6 +258,7 @@ struct Cbs<'s, 'a> {
     bytes: u64,
     byte_limit: Option<u64>,
     low: LowLevel,
+    arrival: ArrivalScratch,
     finder: ConflictFinder,
     table: ConstraintTable,
     cat: AvoidanceTable,
@@ -288,7 +297,8 @@ pub fn solve(instance: &Instance, opts: &SolveOptions, config: &CbsConfig) -> So
         }
         sic += d as u64;
     }
-    let sh = Shared { instance, semantics: opts.semantics, graph, heur, starts, goals, deadline };
+    let corridors = RefCell::new(CorridorCache::default());
+    let sh = Shared { instance, semantics: opts.semantics, graph, heur, starts, goals, deadline, corridors };
     let k = instance.agents.len();
     let mut cbs = Cbs::new(&sh, (0..k).collect(), vec![Vec::new(); k], config, None);
     cbs.stats.lower_bound = sic;
@@ -325,6 +335,7 @@ fn stats_json(s: &SolveStats) -> serde_json::Map<String, serde_json::Value> {
     m.insert("time_s".into(), s.time_s.into());
     m.insert("lower_bound".into(), s.lower_bound.into());
     m.insert("rectangle_splits".into(), s.rectangle_splits.into());
+    m.insert("corridor_splits".into(), s.corridor_splits.into());
     m
 }
 
@@ -385,12 +396,14 @@ impl<'s, 'a> Cbs<'s, 'a> {
             },
             targets: config.targets && config.k_robust == 0,
             rectangles: config.rectangles && config.k_robust == 0,
+            corridors: config.corridors && config.k_robust == 0,
             objective: config.objective,
             k_robust: config.k_robust,
             bytes: 0,
             byte_limit: config.memory_limit_mib.map(|m| m << 20),
             node_limit,
             low: LowLevel::new(),
+            arrival: ArrivalScratch::default(),
             finder: ConflictFinder::new(n),
             table: ConstraintTable::default(),
             cat: AvoidanceTable::default(),
@@ -507,8 +520,10 @@ impl<'s, 'a> Cbs<'s, 'a> {
                 .max_by_key(|&i| (classified[i].class.rank(), classified[i].kind, std::cmp::Reverse(i)))
                 .unwrap_or(0);
             let chosen = classified[pick];
-            if chosen.kind == SplitKind::Rectangle {
-                self.stats.rectangle_splits += 1;
+            match chosen.kind {
+                SplitKind::Rectangle => self.stats.rectangle_splits += 1,
+                SplitKind::Corridor => self.stats.corridor_splits += 1,
+                SplitKind::Plain | SplitKind::Target => {}
             }
             self.stats.expanded += 1;
             let mut children = Vec::with_capacity(2);
@@ -647,6 +662,7 @@ impl<'s, 'a> Cbs<'s, 'a> {
             heuristic: Heuristic::Cg,
             targets: self.targets,
             rectangles: self.rectangles,
+            corridors: self.corridors,
             ..CbsConfig::default()
         };
         let mut sub = Cbs::new(self.sh, vec![self.agents[a], self.agents[b]], base, &config, Some(PAIR_NODE_LIMIT));
@@ -770,6 +786,36 @@ impl<'s, 'a> Cbs<'s, 'a> {
         let split = self.split_of(paths, c);
         let class = self.cardinality(locs, split);
         let kind = if split == c.split() { SplitKind::Plain } else { SplitKind::Target };
+        // A corridor split replaces even a cardinal plain one: each child then costs more by the
+        // whole wait for the other agent instead of by one step.
+        if self.corridors && kind == SplitKind::Plain {
+            let (pa, pb) = (&paths[c.a][..], &paths[c.b][..]);
+            let sh = self.sh;
+            let earliest = |i: usize, e: VertexId, limit: u32| {
+                let agent = [c.a, c.b][i];
+                self.load_constraints(locs[agent].0, agent);
+                let start = sh.starts[self.agents[agent]];
+                corridor::earliest_arrival(&sh.graph, &self.table, start, e, limit, &mut self.arrival)
+            };
+            let found = corridor::find(&sh.graph, &mut sh.corridors.borrow_mut(), c, pa, pb, earliest);
+            if let Some(split) = found {
+                let [(a, Constraint::Range { v: va, t1: ra, .. }), (b, Constraint::Range { v: vb, t1: rb, .. })] =
+                    split
+                else {
+                    unreachable!("corridor splits are range constraints")
+                };
+                let (ma, mb) = (self.mdd(locs[a]), self.mdd(locs[b]));
+                let g = &self.sh.graph;
+                let cclass = match (corridor::range_raises(g, &ma, va, ra), corridor::range_raises(g, &mb, vb, rb)) {
+                    (true, true) => Cardinality::Cardinal,
+                    (false, false) => Cardinality::NonCardinal,
+                    _ => Cardinality::SemiCardinal,
+                };
+                if cclass.rank() >= class.rank() {
+                    return Classified { class: cclass, kind: SplitKind::Corridor, split };
+                }
+            }
+        }
         if self.rectangles && kind == SplitKind::Plain && class != Cardinality::Cardinal {
             if let ConflictKind::Vertex { v } = c.kind {
                 let (ma, mb) = (self.mdd(locs[c.a]), self.mdd(locs[c.b]));

@@ -9,7 +9,7 @@
 //! Results are deterministic: the same instance and options give the same plan.
 //!
 //! Files, one concept each: [`constraints`] (constraints and the per-agent table),
-//! [`conflicts`] (detection and sound splits), [`rectangle`] (rectangle reasoning), [`low_level`] (space-time A*), [`heuristics`]
+//! [`conflicts`] (detection and sound splits), [`rectangle`] and [`corridor`] (symmetry reasoning), [`low_level`] (space-time A*), [`heuristics`]
 //! (BFS distances), [`avoidance`] (conflict-avoidance table), [`mdd`] (MDDs for ICBS),
 //! [`vertex_cover`] (CG/WDG covers), [`cbs`] (the high level), [`brute_force`] (the reference).
 
@@ -18,6 +18,7 @@ pub mod brute_force;
 pub mod cbs;
 pub mod conflicts;
 pub mod constraints;
+pub mod corridor;
 pub mod graph;
 mod hashing;
 pub mod heuristics;

@@ -87,6 +87,11 @@ impl Mdd {
         (level.len() == 1).then(|| level[0])
     }
 
+    /// The vertices of level `t` (`t` at most the MDD's cost), sorted.
+    pub fn level(&self, t: u32) -> &[VertexId] {
+        &self.levels[t as usize]
+    }
+
     /// True when some path of the MDD is at `v` at time `t` (`t` at most the MDD's cost).
     pub fn contains(&self, t: u32, v: VertexId) -> bool {
         self.levels.get(t as usize).is_some_and(|l| l.binary_search(&v).is_ok())

@@ -28,6 +28,8 @@ pub struct SolveStats {
     pub lower_bound: u64,
     /// High-level splits on rectangle conflicts (see [`crate::rectangle`]).
     pub rectangle_splits: u64,
+    /// High-level splits on corridor conflicts (see [`crate::corridor`]).
+    pub corridor_splits: u64,
 }
 
 /// Why no plan was found.

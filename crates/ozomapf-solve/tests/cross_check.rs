@@ -235,3 +235,72 @@ fn rectangle_known_case() {
         assert!(stats.rectangle_splits > 0, "no rectangle split under {semantics}");
     }
 }
+
+/// A `w x 3` grid whose middle row is a corridor of width one between two open end columns,
+/// with (at random) a longer bypass along the bottom row, walled off from the corridor; `k`
+/// agents start at one end and go to the other (both directions).
+fn corridor_instance(rng: &mut Rng, w: u32, k: usize) -> ozomapf_core::Instance {
+    use ozomapf_core::{Agent, Cell, Grid, Instance};
+    let mut grid = Grid::open(w, 3);
+    let bypass = rng.chance(50);
+    for x in 1..w as i32 - 1 {
+        grid.set_blocked(Cell::new(x, 0), true);
+        if bypass {
+            grid.add_wall(Cell::new(x, 1), Cell::new(x, 2));
+        } else {
+            grid.set_blocked(Cell::new(x, 2), true);
+        }
+    }
+    let mut left: Vec<Cell> = (0..3).map(|y| Cell::new(0, y)).collect();
+    let mut right: Vec<Cell> = (0..3).map(|y| Cell::new(w as i32 - 1, y)).collect();
+    rng.shuffle(&mut left);
+    rng.shuffle(&mut right);
+    let agents = (0..k)
+        .map(|i| {
+            let (start, goal) = if i % 2 == 0 { (left[i / 2], right[i / 2]) } else { (right[i / 2], left[i / 2]) };
+            Agent { name: Instance::default_agent_name(i), start, goal }
+        })
+        .collect();
+    Instance { title: "corridor".into(), grid, agents }
+}
+
+/// Corridor reasoning on corridors of width one: it fires (the statistics count its splits),
+/// and CBS with it finds the brute-force optimum (or, like the brute force, no plan), in both
+/// semantics.
+#[test]
+fn corridor_reasoning_fires_and_stays_optimal() {
+    use ozomapf_solve::{solve_with, CbsConfig};
+    for semantics in Semantics::ALL {
+        let mut rng = Rng::new(13);
+        let (mut checked, mut splits, mut timeouts) = (0, 0, 0);
+        while checked < 30 {
+            // Two agents: with a third one in the tiny end rooms, some instances take CBS (with
+            // corridor reasoning or without) longer than this test should.
+            let w = rng.range(4, 8) as u32;
+            let inst = corridor_instance(&mut rng, w, 2);
+            let BruteForce::Optimal(c) = optimal_cost(&inst, semantics, MAX_STATES) else { continue };
+            let opts = SolveOptions { semantics, time_limit: Some(Duration::from_secs(10)), seed: 0 };
+            let plain = CbsConfig { corridors: false, rectangles: false, ..CbsConfig::default() };
+            for config in [CbsConfig::default(), plain] {
+                match solve_with(&inst, &opts, &config) {
+                    SolveOutcome::NoPlan { reason: NoPlanReason::TimeLimit { lower_bound }, stats } => {
+                        assert!(lower_bound <= c, "lower bound {lower_bound} > optimum {c} on {inst:?}");
+                        eprintln!("{semantics} corridors={} timed out: {stats:?} (optimum {c})", config.corridors);
+                        splits += stats.corridor_splits;
+                        timeouts += 1;
+                    }
+                    out => {
+                        let (cost, stats) = check_solved(&inst, semantics, &out);
+                        assert_eq!(cost, c, "CBS {config:?}: {cost} != brute force {c} on {inst:?} under {semantics}");
+                        splits += stats.corridor_splits;
+                        assert!(config.corridors || stats.corridor_splits == 0);
+                    }
+                }
+            }
+            checked += 1;
+        }
+        eprintln!("{semantics}: {splits} corridor splits over {checked} instances, {timeouts} time-outs");
+        assert!(splits > 0, "corridor reasoning never fired under {semantics}");
+        assert_eq!(timeouts, 0, "{timeouts} time-outs");
+    }
+}

@@ -1,10 +1,12 @@
 //! Benchmark CBS on MovingAI instances (not run in CI).
 //!
 //! `cargo run --release -p ozomapf-solve --example bench_movingai -- MAP SCEN K1,K2,.. \
-//!  [--time-limit S] [--semantics standard|m2u|both] [--heuristic zero|cg|wdg] [--no-targets] [--suboptimality W]`
+//!  [--time-limit S] [--semantics standard|m2u|both] [--heuristic zero|cg|wdg] [--no-targets] \
+//!  [--no-rectangles] [--no-corridors] [--suboptimality W]`
 //!
 //! One row per instance (the first K agents of the scenario): map, k, semantics, solved,
-//! time_s, high-level expanded/generated, low-level expanded, cost, lower bound. Every plan is
+//! time_s, high-level expanded/generated, low-level expanded, cost, lower bound, rectangle and
+//! corridor splits. Every plan is
 //! checked with the core validator. The MovingAI readers here are minimal on purpose (the
 //! formats module of ozomapf-core is the real one).
 
@@ -61,7 +63,7 @@ fn main() {
 fn run() -> Result<(), String> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let usage = "usage: bench_movingai MAP SCEN K1,K2,.. [--time-limit S] [--semantics standard|m2u|both] \
-                 [--heuristic zero|cg|wdg] [--no-targets] [--suboptimality W]";
+                 [--heuristic zero|cg|wdg] [--no-targets] [--no-rectangles] [--no-corridors] [--suboptimality W]";
     let mut positional = Vec::new();
     let mut time_limit = 60.0f64;
     let mut semantics = vec![Semantics::Standard];
@@ -78,6 +80,8 @@ fn run() -> Result<(), String> {
                 None => return Err("--semantics needs a value".into()),
             },
             "--no-targets" => config.targets = false,
+            "--no-rectangles" => config.rectangles = false,
+            "--no-corridors" => config.corridors = false,
             "--suboptimality" => {
                 config.suboptimality =
                     it.next().and_then(|s| s.parse().ok()).ok_or("--suboptimality needs a number >= 1")?;
@@ -99,7 +103,9 @@ fn run() -> Result<(), String> {
     let ks: Vec<usize> =
         ks.split(',').map(|k| k.trim().parse().map_err(|_| format!("bad K '{k}'"))).collect::<Result<_, _>>()?;
     let map_name = std::path::Path::new(map).file_stem().and_then(|s| s.to_str()).unwrap_or(map);
-    println!("map\tk\tsemantics\tsolved\ttime_s\texpanded\tgenerated\tll_expanded\tcost\tlower_bound");
+    println!(
+        "map\tk\tsemantics\tsolved\ttime_s\texpanded\tgenerated\tll_expanded\tcost\tlower_bound\trectangles\tcorridors"
+    );
     for &k in &ks {
         if k > pairs.len() {
             return Err(format!("the scenario has only {} agents", pairs.len()));
@@ -124,8 +130,14 @@ fn run() -> Result<(), String> {
                 SolveOutcome::NoPlan { stats, .. } => ("no", "-".to_string(), stats),
             };
             println!(
-                "{map_name}\t{k}\t{sem}\t{solved}\t{:.3}\t{}\t{}\t{}\t{cost}\t{}",
-                stats.time_s, stats.expanded, stats.generated, stats.low_level_expanded, stats.lower_bound
+                "{map_name}\t{k}\t{sem}\t{solved}\t{:.3}\t{}\t{}\t{}\t{cost}\t{}\t{}\t{}",
+                stats.time_s,
+                stats.expanded,
+                stats.generated,
+                stats.low_level_expanded,
+                stats.lower_bound,
+                stats.rectangle_splits,
+                stats.corridor_splits
             );
         }
     }

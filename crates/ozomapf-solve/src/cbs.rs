@@ -259,6 +259,8 @@ struct Cbs<'s, 'a> {
     byte_limit: Option<u64>,
     low: LowLevel,
     arrival: ArrivalScratch,
+    /// Corridor reasoning: earliest arrivals per (path, vertex).
+    arrival_cache: FxHashMap<(PathLoc, VertexId), u32>,
     finder: ConflictFinder,
     table: ConstraintTable,
     cat: AvoidanceTable,
@@ -404,6 +406,7 @@ impl<'s, 'a> Cbs<'s, 'a> {
             node_limit,
             low: LowLevel::new(),
             arrival: ArrivalScratch::default(),
+            arrival_cache: FxHashMap::default(),
             finder: ConflictFinder::new(n),
             table: ConstraintTable::default(),
             cat: AvoidanceTable::default(),
@@ -546,7 +549,7 @@ impl<'s, 'a> Cbs<'s, 'a> {
                 let mut child_paths = paths.clone();
                 child_paths[agent] = path.clone();
                 let child_g = self.objective.of(&child_paths);
-                let child_conflicts = self.find_conflicts(&child_paths);
+                let child_conflicts = self.child_conflicts(&conflicts, &child_paths, agent);
                 children.push((agent, constraint, path, child_g, child_conflicts, same_cost));
             }
             // Bypass (Boyarski et al. 2015): a child as cheap as the node with fewer conflicts
@@ -771,6 +774,19 @@ impl<'s, 'a> Cbs<'s, 'a> {
         }
     }
 
+    /// The conflicts of a child that replans `agent`'s path, from its parent's: the parent's
+    /// conflicts between the other agents and those of the new path (or, with K-robustness, all
+    /// found anew).
+    fn child_conflicts(&mut self, parent: &[Conflict], paths: &[Path], agent: usize) -> Vec<Conflict> {
+        if self.k_robust > 0 {
+            return self.find_conflicts(paths);
+        }
+        let mut out: Vec<Conflict> = parent.iter().filter(|c| c.a != agent && c.b != agent).copied().collect();
+        self.finder.find_for(paths, agent, self.sh.semantics, &mut out);
+        out.sort_unstable();
+        out
+    }
+
     /// How CBS splits on `c` in this search (with target reasoning when enabled).
     fn split_of(&self, paths: &[Path], c: &Conflict) -> [(usize, Constraint); 2] {
         if self.targets {
@@ -791,11 +807,18 @@ impl<'s, 'a> Cbs<'s, 'a> {
         if self.corridors && kind == SplitKind::Plain {
             let (pa, pb) = (&paths[c.a][..], &paths[c.b][..]);
             let sh = self.sh;
+            // Cached per path (its location fixes its agent's constraints) and vertex.
             let earliest = |i: usize, e: VertexId, limit: u32| {
                 let agent = [c.a, c.b][i];
+                if let Some(&t) = self.arrival_cache.get(&(locs[agent], e)) {
+                    return t;
+                }
                 self.load_constraints(locs[agent].0, agent);
                 let start = sh.starts[self.agents[agent]];
-                corridor::earliest_arrival(&sh.graph, &self.table, start, e, limit, &mut self.arrival)
+                let t = corridor::earliest_arrival(&sh.graph, &self.table, start, e, limit, &mut self.arrival);
+                self.arrival_cache.insert((locs[agent], e), t);
+                self.bytes += 32;
+                t
             };
             let found = corridor::find(&sh.graph, &mut sh.corridors.borrow_mut(), c, pa, pb, earliest);
             if let Some(split) = found {

@@ -123,39 +123,48 @@ fn at(path: &[VertexId], t: usize) -> VertexId {
 /// Finds conflicts between paths, reusing its buffers.
 #[derive(Default)]
 pub struct ConflictFinder {
-    /// Per vertex, 1 + the agent at it now (0: none).
+    /// Per vertex, 1 + the last agent placed at it now (0: none).
     now: Vec<u32>,
-    /// Per vertex, 1 + the agent at it at the previous step.
+    /// Per vertex, 1 + the last agent at it at the previous step.
     prev: Vec<u32>,
+    /// Per agent, 1 + the agent placed before it at the same vertex now / at the previous step.
+    link_now: Vec<u32>,
+    link_prev: Vec<u32>,
 }
 
 impl ConflictFinder {
     pub fn new(num_vertices: usize) -> ConflictFinder {
-        ConflictFinder { now: vec![0; num_vertices], prev: vec![0; num_vertices] }
+        ConflictFinder { now: vec![0; num_vertices], prev: vec![0; num_vertices], ..ConflictFinder::default() }
     }
 
-    /// Conflicts in the paths, earliest time first (at one time: vertex conflicts, then moves,
-    /// by agent index). With `limit`, stops after that many. Empty exactly when the paths form a
-    /// valid plan under `semantics` (given distinct starts). Where several agents share a vertex
-    /// at one time, not every pair is reported.
+    /// Conflicts in the paths, sorted (earliest time first). With `limit`, stops after that many.
+    /// Empty exactly when the paths form a valid plan under `semantics` (given distinct starts).
+    /// Every pair of agents in conflict at a time has its conflicts there reported (so that
+    /// [`ConflictFinder::find_for`] can update the list when one path changes).
     pub fn find<P: AsRef<[VertexId]>>(&mut self, paths: &[P], semantics: Semantics, limit: usize) -> Vec<Conflict> {
         let mut out = Vec::new();
+        let k = paths.len();
+        self.link_now.clear();
+        self.link_now.resize(k, 0);
+        self.link_prev.clear();
+        self.link_prev.resize(k, 0);
         let horizon = paths.iter().map(|p| p.as_ref().len()).max().unwrap_or(1) - 1;
         for (i, p) in paths.iter().enumerate() {
-            self.prev[p.as_ref()[0] as usize] = i as u32 + 1;
+            let v = p.as_ref()[0] as usize;
+            self.link_prev[i] = self.prev[v];
+            self.prev[v] = i as u32 + 1;
         }
         'time: for t in 1..=horizon {
             for (i, p) in paths.iter().enumerate() {
-                let v = at(p.as_ref(), t);
-                let other = self.now[v as usize];
-                if other != 0 {
-                    out.push(Conflict { t: t as u32, a: other as usize - 1, b: i, kind: ConflictKind::Vertex { v } });
-                    if out.len() >= limit {
-                        break 'time;
-                    }
-                } else {
-                    self.now[v as usize] = i as u32 + 1;
+                let v = at(p.as_ref(), t) as usize;
+                let mut other = self.now[v];
+                while other != 0 {
+                    let j = other as usize - 1;
+                    out.push(Conflict { t: t as u32, a: j, b: i, kind: ConflictKind::Vertex { v: v as VertexId } });
+                    other = self.link_now[j];
                 }
+                self.link_now[i] = self.now[v];
+                self.now[v] = i as u32 + 1;
             }
             for (i, p) in paths.iter().enumerate() {
                 let (u, v) = (at(p.as_ref(), t - 1), at(p.as_ref(), t));
@@ -164,33 +173,92 @@ impl ConflictFinder {
                 }
                 match semantics {
                     Semantics::Standard => {
-                        let j = self.now[u as usize];
-                        if j != 0 {
-                            let j = j as usize - 1;
+                        let mut other = self.now[u as usize];
+                        while other != 0 {
+                            let j = other as usize - 1;
                             if j > i && at(paths[j].as_ref(), t - 1) == v {
                                 out.push(Conflict { t: t as u32, a: i, b: j, kind: ConflictKind::Swap { u, v } });
                             }
+                            other = self.link_now[j];
                         }
                     }
                     Semantics::M2u => {
-                        let j = self.prev[v as usize];
-                        if j != 0 {
-                            let j = j as usize - 1;
+                        let mut other = self.prev[v as usize];
+                        while other != 0 {
+                            let j = other as usize - 1;
                             out.push(Conflict { t: t as u32, a: i, b: j, kind: ConflictKind::EnterOccupied { v } });
+                            other = self.link_prev[j];
                         }
                     }
                 }
-                if out.len() >= limit {
-                    break 'time;
-                }
+            }
+            if out.len() >= limit {
+                break 'time;
             }
             for p in paths {
                 self.prev[at(p.as_ref(), t - 1) as usize] = 0;
             }
             std::mem::swap(&mut self.now, &mut self.prev);
+            std::mem::swap(&mut self.link_now, &mut self.link_prev);
         }
         self.clear(paths);
+        out.sort_unstable();
+        out.truncate(limit);
         out
+    }
+
+    /// Appends to `out` the conflicts between path `agent` and every other path, as
+    /// [`ConflictFinder::find`] reports them: with the conflicts of the other pairs, the
+    /// conflicts of the paths after `agent`'s path changed (given distinct goals, so that two
+    /// paths that have both ended do not conflict any more). O(k * makespan), no allocation.
+    pub fn find_for<P: AsRef<[VertexId]>>(
+        &self,
+        paths: &[P],
+        agent: usize,
+        semantics: Semantics,
+        out: &mut Vec<Conflict>,
+    ) {
+        let pa = paths[agent].as_ref();
+        for (j, pj) in paths.iter().enumerate() {
+            if j == agent {
+                continue;
+            }
+            let pj = pj.as_ref();
+            let horizon = pa.len().max(pj.len()) - 1;
+            let (lo, hi) = (agent.min(j), agent.max(j));
+            for t in 1..=horizon {
+                let (a0, a1, b0, b1) = (at(pa, t - 1), at(pa, t), at(pj, t - 1), at(pj, t));
+                if a1 == b1 {
+                    out.push(Conflict { t: t as u32, a: lo, b: hi, kind: ConflictKind::Vertex { v: a1 } });
+                }
+                match semantics {
+                    Semantics::Standard => {
+                        if a0 != a1 && a0 == b1 && a1 == b0 {
+                            let (u, v) = if lo == agent { (a0, a1) } else { (b0, b1) };
+                            out.push(Conflict { t: t as u32, a: lo, b: hi, kind: ConflictKind::Swap { u, v } });
+                        }
+                    }
+                    Semantics::M2u => {
+                        if a0 != a1 && a1 == b0 {
+                            out.push(Conflict {
+                                t: t as u32,
+                                a: agent,
+                                b: j,
+                                kind: ConflictKind::EnterOccupied { v: a1 },
+                            });
+                        }
+                        if b0 != b1 && b1 == a0 {
+                            out.push(Conflict {
+                                t: t as u32,
+                                a: j,
+                                b: agent,
+                                kind: ConflictKind::EnterOccupied { v: b1 },
+                            });
+                        }
+                    }
+                }
+            }
+        }
     }
 
     /// K-robust conflicts (`k >= 1`): pairs of agents at one vertex within `k` steps of each
@@ -236,5 +304,54 @@ impl ConflictFinder {
                 self.prev[v as usize] = 0;
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The incremental update (the other pairs' conflicts plus [`ConflictFinder::find_for`])
+    /// gives exactly the conflicts found anew, in both semantics, on random paths (not moves
+    /// along a graph: the finder does not care) with distinct starts and distinct goals.
+    #[test]
+    fn find_for_agrees_with_find() {
+        let mut state = 7u64;
+        let mut next = |m: u64| {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 33) % m
+        };
+        let mut finder = ConflictFinder::new(6);
+        let mut seen = 0;
+        for _ in 0..2000 {
+            let k = 2 + next(4) as usize;
+            let mut starts: Vec<VertexId> = (0..6).collect();
+            for i in (1..6).rev() {
+                starts.swap(i, next(i as u64 + 1) as usize);
+            }
+            let mut goals: Vec<VertexId> = (0..6).collect();
+            for i in (1..6).rev() {
+                goals.swap(i, next(i as u64 + 1) as usize);
+            }
+            // Distinct starts and distinct goals, as in every instance.
+            let paths: Vec<Vec<VertexId>> = (0..k)
+                .map(|i| {
+                    let len = next(6) as usize;
+                    let middle = (0..len).map(|_| next(6) as VertexId);
+                    std::iter::once(starts[i]).chain(middle).chain(std::iter::once(goals[i])).collect()
+                })
+                .collect();
+            for semantics in [Semantics::Standard, Semantics::M2u] {
+                let all = finder.find(&paths, semantics, usize::MAX);
+                seen += all.len();
+                for agent in 0..k {
+                    let mut inc: Vec<Conflict> = all.iter().filter(|c| c.a != agent && c.b != agent).copied().collect();
+                    finder.find_for(&paths, agent, semantics, &mut inc);
+                    inc.sort_unstable();
+                    assert_eq!(inc, all, "{paths:?} {semantics} agent {agent}");
+                }
+            }
+        }
+        assert!(seen > 1000);
     }
 }

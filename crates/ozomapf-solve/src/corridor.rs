@@ -203,6 +203,15 @@ pub fn find(
     let k = corridor.len();
     let bypass_a = cache.distance(graph, sa, e2, Some(&corridor));
     let bypass_b = cache.distance(graph, sb, e1, Some(&corridor));
+    // Cheap rejections first: r1 < bypass_a, and the earliest arrivals are at least the
+    // distances.
+    if fa >= bypass_a
+        || fb >= bypass_b
+        || bypass_a <= cache.distance(graph, sa, e2, None)
+        || bypass_b <= cache.distance(graph, sb, e1, None)
+    {
+        return None;
+    }
     // The agents' current paths first reach the exits at fa and fb (after t); they may have
     // been there before.
     let first = |p: &[VertexId], e: VertexId| p.iter().position(|&u| u == e).map_or(INF, |s| s as u32);

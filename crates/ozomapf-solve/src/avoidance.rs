@@ -2,8 +2,9 @@
 //! can break ties between equally short paths in favour of the one with fewer conflicts
 //! (Sharon et al. 2015, section 4.3; it changes which optimal path is found, never its cost).
 //!
-//! Dense arrays indexed by `t * num_vertices + v` for the times the paths span, reset by
-//! clearing only the entries that were set, so look-ups are O(1) without hashing.
+//! Dense arrays indexed by `t * num_vertices + v` for the times the paths span, so look-ups are
+//! O(1) without hashing. Every entry can be undone ([`AvoidanceTable::remove_path`]), so CBS keeps
+//! one table and swaps in and out only the paths in which consecutive nodes differ.
 
 use ozomapf_core::{Semantics, VertexId};
 
@@ -15,13 +16,15 @@ pub struct AvoidanceTable {
     n: usize,
     /// t * n + v -> number of agents at v at t, for t before each path's last step.
     at: Vec<u16>,
-    /// t * n + v -> the vertex an agent at v at t came from (`NONE`: no agent there moved in).
-    came_from: Vec<u32>,
-    /// v -> the time from which an agent rests at v (its goal) for ever (`NONE`: none).
+    /// t * n + v -> number of agents that moved into v at t, and the XOR of 1 + the vertices they
+    /// came from (exact when one did), so that a path can be taken out again.
+    entered: Vec<u16>,
+    from_xor: Vec<u32>,
+    /// v -> the time from which an agent rests at v (its goal) for ever (`NONE`: none; goals are
+    /// distinct, so one agent per vertex).
     rest: Vec<u32>,
-    /// Entries of `at`/`came_from` and `rest` that are set.
-    touched: Vec<usize>,
-    rested: Vec<VertexId>,
+    /// Paths in the table per length (for the horizon).
+    lengths: Vec<u32>,
     /// One more than the last time step at which the table changes.
     horizon: u32,
     semantics: Semantics,
@@ -33,15 +36,11 @@ impl AvoidanceTable {
         if self.n != num_vertices {
             *self = AvoidanceTable { n: num_vertices, rest: vec![NONE; num_vertices], ..AvoidanceTable::default() };
         }
-        for &i in &self.touched {
-            self.at[i] = 0;
-            self.came_from[i] = NONE;
-        }
-        for &v in &self.rested {
-            self.rest[v as usize] = NONE;
-        }
-        self.touched.clear();
-        self.rested.clear();
+        self.at.iter_mut().for_each(|c| *c = 0);
+        self.entered.iter_mut().for_each(|c| *c = 0);
+        self.from_xor.iter_mut().for_each(|c| *c = 0);
+        self.rest.iter_mut().for_each(|r| *r = NONE);
+        self.lengths.iter_mut().for_each(|c| *c = 0);
         self.horizon = 0;
         self.semantics = semantics;
     }
@@ -52,27 +51,49 @@ impl AvoidanceTable {
         let need = path.len() * self.n;
         if self.at.len() < need {
             self.at.resize(need, 0);
-            self.came_from.resize(need, NONE);
+            self.entered.resize(need, 0);
+            self.from_xor.resize(need, 0);
         }
         for (t, &v) in path[..last].iter().enumerate() {
             let i = t * self.n + v as usize;
             self.at[i] += 1;
-            self.touched.push(i);
         }
         for t in 1..path.len() {
             let (u, v) = (path[t - 1], path[t]);
             if u != v {
                 let i = t * self.n + v as usize;
-                self.came_from[i] = u;
-                self.touched.push(i);
+                self.entered[i] += 1;
+                self.from_xor[i] ^= u + 1;
             }
         }
         let v = path[last];
-        if self.rest[v as usize] == NONE {
-            self.rested.push(v);
-        }
         self.rest[v as usize] = self.rest[v as usize].min(last as u32);
+        if self.lengths.len() <= last {
+            self.lengths.resize(last + 1, 0);
+        }
+        self.lengths[last] += 1;
         self.horizon = self.horizon.max(last as u32 + 1);
+    }
+
+    /// Takes out a path added before (the table is then as if it had never been added).
+    pub fn remove_path(&mut self, path: &[VertexId]) {
+        let last = path.len() - 1;
+        for (t, &v) in path[..last].iter().enumerate() {
+            self.at[t * self.n + v as usize] -= 1;
+        }
+        for t in 1..path.len() {
+            let (u, v) = (path[t - 1], path[t]);
+            if u != v {
+                let i = t * self.n + v as usize;
+                self.entered[i] -= 1;
+                self.from_xor[i] ^= u + 1;
+            }
+        }
+        self.rest[path[last] as usize] = NONE;
+        self.lengths[last] -= 1;
+        while self.horizon > 0 && self.lengths[self.horizon as usize - 1] == 0 {
+            self.horizon -= 1;
+        }
     }
 
     /// One more than the last time step at which the table changes: from then on it is static.
@@ -87,13 +108,18 @@ impl AvoidanceTable {
         moving + (t >= self.rest[v as usize]) as u32
     }
 
-    /// The vertex some other agent at `v` at `t` came from, if one moved in.
+    /// Whether some other agent moved into `v` at `t`, and if exactly one did, where from.
     #[inline]
-    fn came_from(&self, v: VertexId, t: u32) -> u32 {
+    fn came_from(&self, v: VertexId, t: u32) -> (bool, u32) {
         if t < self.horizon {
-            self.came_from[t as usize * self.n + v as usize]
+            let i = t as usize * self.n + v as usize;
+            match self.entered[i] {
+                0 => (false, NONE),
+                1 => (true, self.from_xor[i] - 1),
+                _ => (true, NONE),
+            }
         } else {
-            NONE
+            (false, NONE)
         }
     }
 
@@ -106,10 +132,10 @@ impl AvoidanceTable {
         let mut c = self.count_at(v, t);
         if u != v {
             match self.semantics {
-                Semantics::Standard => c += (self.came_from(u, t) == v) as u32,
+                Semantics::Standard => c += (self.came_from(u, t).1 == v) as u32,
                 Semantics::M2u => {
                     c += self.count_at(v, t - 1);
-                    c += (self.came_from(u, t) != NONE) as u32;
+                    c += self.came_from(u, t).0 as u32;
                 }
             }
         }

@@ -264,6 +264,8 @@ struct Cbs<'s, 'a> {
     finder: ConflictFinder,
     table: ConstraintTable,
     cat: AvoidanceTable,
+    /// The paths `cat` holds, per local agent.
+    cat_paths: Vec<Option<Path>>,
     mark: Vec<u32>,
     tree: Vec<CtNode>,
     open: Open,
@@ -410,6 +412,7 @@ impl<'s, 'a> Cbs<'s, 'a> {
             finder: ConflictFinder::new(n),
             table: ConstraintTable::default(),
             cat: AvoidanceTable::default(),
+            cat_paths: Vec::new(),
             mark: vec![u32::MAX; n],
             tree: Vec::new(),
             open: Open::new(config.suboptimality),
@@ -448,6 +451,7 @@ impl<'s, 'a> Cbs<'s, 'a> {
         let k = self.agents.len();
         // Root: shortest paths, each avoiding conflicts with the ones already planned.
         self.cat.reset(self.sh.semantics, self.sh.graph.num_vertices());
+        self.cat_paths.clear();
         let mut root_paths = Vec::with_capacity(k);
         for i in 0..k {
             if self.sh.timed_out() {
@@ -456,8 +460,10 @@ impl<'s, 'a> Cbs<'s, 'a> {
             self.load_constraints(ROOT, i);
             match self.plan_agent(i) {
                 Search::Found(p) => {
+                    let p = Path::from(p);
                     self.cat.add_path(&p);
-                    root_paths.push(Replanned { agent: i, path: Path::from(p), mdd: None });
+                    self.cat_paths.push(Some(p.clone()));
+                    root_paths.push(Replanned { agent: i, path: p, mdd: None });
                 }
                 Search::Timeout => return Ended::TimeLimit,
                 Search::NoPath => return Ended::Exhausted { agent: self.agents[i] },
@@ -534,12 +540,7 @@ impl<'s, 'a> Cbs<'s, 'a> {
                 last_agent = self.agents[agent];
                 self.load_constraints(id, agent);
                 self.table.add(constraint);
-                self.cat.reset(self.sh.semantics, self.sh.graph.num_vertices());
-                for (j, p) in paths.iter().enumerate() {
-                    if j != agent {
-                        self.cat.add_path(p);
-                    }
-                }
+                self.sync_cat(&paths, agent);
                 let path = match self.plan_agent(agent) {
                     Search::Found(p) => Path::from(p),
                     Search::NoPath => continue,
@@ -771,6 +772,29 @@ impl<'s, 'a> Cbs<'s, 'a> {
             self.finder.find_k_robust(paths, self.k_robust)
         } else {
             self.finder.find(paths, self.sh.semantics, usize::MAX)
+        }
+    }
+
+    /// Makes the conflict-avoidance table hold `paths` except `agent`'s, updating only the paths
+    /// that differ from what it holds (by pointer: paths are shared, never changed).
+    fn sync_cat(&mut self, paths: &[Path], agent: usize) {
+        for (j, p) in paths.iter().enumerate() {
+            let want = (j != agent).then_some(p);
+            let same = match (&self.cat_paths[j], want) {
+                (Some(have), Some(w)) => Rc::ptr_eq(have, w),
+                (None, None) => true,
+                _ => false,
+            };
+            if same {
+                continue;
+            }
+            if let Some(old) = self.cat_paths[j].take() {
+                self.cat.remove_path(&old);
+            }
+            if let Some(w) = want {
+                self.cat.add_path(w);
+                self.cat_paths[j] = Some(w.clone());
+            }
         }
     }
 

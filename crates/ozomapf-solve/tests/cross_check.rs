@@ -304,3 +304,35 @@ fn corridor_reasoning_fires_and_stays_optimal() {
         assert_eq!(timeouts, 0, "{timeouts} time-outs");
     }
 }
+
+/// Corridor reasoning with a third agent in the end rooms (where CBS may need long): whatever it
+/// finds is optimal and its lower bound never exceeds the optimum.
+#[test]
+fn corridor_reasoning_with_three_agents_is_sound() {
+    use ozomapf_solve::{solve_with, CbsConfig};
+    for semantics in Semantics::ALL {
+        let mut rng = Rng::new(17);
+        let (mut checked, mut solved, mut splits) = (0, 0, 0);
+        while checked < 16 {
+            let w = rng.range(4, 7) as u32;
+            let inst = corridor_instance(&mut rng, w, 3);
+            let BruteForce::Optimal(c) = optimal_cost(&inst, semantics, MAX_STATES) else { continue };
+            let opts = SolveOptions { semantics, time_limit: Some(Duration::from_millis(300)), seed: 0 };
+            match solve_with(&inst, &opts, &CbsConfig::default()) {
+                SolveOutcome::NoPlan { reason: NoPlanReason::TimeLimit { lower_bound }, stats } => {
+                    assert!(lower_bound <= c, "lower bound {lower_bound} > optimum {c} on {inst:?} under {semantics}");
+                    splits += stats.corridor_splits;
+                }
+                out => {
+                    let (cost, stats) = check_solved(&inst, semantics, &out);
+                    assert_eq!(cost, c, "{cost} != brute force {c} on {inst:?} under {semantics}");
+                    splits += stats.corridor_splits;
+                    solved += 1;
+                }
+            }
+            checked += 1;
+        }
+        eprintln!("{semantics}: {solved} of {checked} solved, {splits} corridor splits");
+        assert!(solved * 2 >= checked && splits > 0);
+    }
+}

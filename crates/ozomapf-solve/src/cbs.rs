@@ -44,8 +44,9 @@
 //! `Shared::states.is_grid()`.
 
 use crate::avoidance::AvoidanceTable;
-use crate::conflicts::{Conflict, ConflictFinder};
+use crate::conflicts::{Conflict, ConflictFinder, ConflictKind};
 use crate::constraints::{Constraint, ConstraintTable};
+use crate::corridor::{self, ArrivalScratch, CorridorCache};
 use crate::graph::Graph;
 use crate::hashing::FxHashMap;
 use crate::heuristics::Heuristics;
@@ -53,9 +54,11 @@ use crate::low_level::{LowLevel, Query, Search};
 use crate::mdd::{Mdd, MddScratch};
 use crate::open::{Open, OpenEntry};
 use crate::outcome::{NoPlanReason, SolveOptions, SolveOutcome, SolveStats};
+use crate::rectangle;
 use crate::state_graph::{StateGraph, StateId};
 use crate::vertex_cover::{min_vertex_cover, min_weighted_vertex_cover};
 use ozomapf_core::{AgentPath, Instance, Plan, Semantics, SolverInfo, VertexId};
+use std::cell::RefCell;
 use std::rc::Rc;
 use std::time::Instant;
 
@@ -82,6 +85,7 @@ struct Shared<'a> {
     start_states: Vec<Vec<StateId>>,
     goals: Vec<VertexId>,
     deadline: Option<Instant>,
+    corridors: RefCell<CorridorCache>,
 }
 
 impl Shared<'_> {
@@ -112,6 +116,10 @@ pub struct CbsConfig {
     pub heuristic: Heuristic,
     /// Target reasoning (see [`crate::conflicts`]): sound in both semantics.
     pub targets: bool,
+    /// Rectangle reasoning (see [`crate::rectangle`]): sound in both semantics.
+    pub rectangles: bool,
+    /// Corridor reasoning (see [`crate::corridor`]): sound in both semantics.
+    pub corridors: bool,
     /// The suboptimality bound w >= 1: 1 is optimal CBS; above, the high level is a focal search
     /// (see [`crate::open`]) and the plan costs at most w times the lower bound it reports.
     pub suboptimality: f64,
@@ -163,6 +171,8 @@ impl Default for CbsConfig {
         CbsConfig {
             heuristic: Heuristic::default(),
             targets: true,
+            rectangles: true,
+            corridors: true,
             suboptimality: 1.0,
             objective: Objective::Soc,
             k_robust: 0,
@@ -209,6 +219,35 @@ enum Cardinality {
     NonCardinal,
 }
 
+impl Cardinality {
+    /// Higher is split on first.
+    fn rank(self) -> u8 {
+        match self {
+            Cardinality::Cardinal => 2,
+            Cardinality::SemiCardinal => 1,
+            Cardinality::NonCardinal => 0,
+        }
+    }
+}
+
+/// Which reasoning a split comes from. Among conflicts of one cardinality, CBSH2-RTC splits first
+/// on target, then corridor, then rectangle, then plain conflicts (Li et al. 2021, AIJ).
+#[derive(Copy, Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+enum SplitKind {
+    Plain,
+    Rectangle,
+    Corridor,
+    Target,
+}
+
+/// A conflict's best split with its cardinality.
+#[derive(Copy, Clone, Debug)]
+struct Classified {
+    class: Cardinality,
+    kind: SplitKind,
+    split: [(usize, Constraint); 2],
+}
+
 /// How a (sub-)search ended.
 enum Ended {
     Solved {
@@ -233,6 +272,8 @@ struct Cbs<'s, 'a> {
     base: Vec<Vec<Constraint>>,
     heuristic: Heuristic,
     targets: bool,
+    rectangles: bool,
+    corridors: bool,
     objective: Objective,
     k_robust: u32,
     node_limit: Option<u64>,
@@ -240,9 +281,14 @@ struct Cbs<'s, 'a> {
     bytes: u64,
     byte_limit: Option<u64>,
     low: LowLevel,
+    arrival: ArrivalScratch,
+    /// Corridor reasoning: earliest arrivals per (path, vertex).
+    arrival_cache: FxHashMap<(PathLoc, VertexId), u32>,
     finder: ConflictFinder,
     table: ConstraintTable,
     cat: AvoidanceTable,
+    /// The paths `cat` holds, per local agent.
+    cat_paths: Vec<Option<Path>>,
     mark: MddScratch,
     tree: Vec<CtNode>,
     open: Open,
@@ -315,7 +361,19 @@ pub(crate) fn search_motion(
         }
         sic += d as u64;
     }
-    let sh = Shared { instance, semantics: opts.semantics, graph, states, heur, starts, start_states, goals, deadline };
+    let corridors = RefCell::new(CorridorCache::default());
+    let sh = Shared {
+        instance,
+        semantics: opts.semantics,
+        graph,
+        states,
+        heur,
+        starts,
+        start_states,
+        goals,
+        deadline,
+        corridors,
+    };
     debug_assert!(
         sh.instance.agents.len() == sh.starts.len()
             && sh.start_states.iter().zip(&sh.starts).all(|(s, &v)| s.iter().all(|&s| sh.states.vertex_of(s) == v)),
@@ -356,6 +414,8 @@ pub(crate) fn stats_json(s: &SolveStats) -> serde_json::Map<String, serde_json::
     m.insert("low_level_calls".into(), s.low_level_calls.into());
     m.insert("time_s".into(), s.time_s.into());
     m.insert("lower_bound".into(), s.lower_bound.into());
+    m.insert("rectangle_splits".into(), s.rectangle_splits.into());
+    m.insert("corridor_splits".into(), s.corridor_splits.into());
     m
 }
 
@@ -421,16 +481,24 @@ impl<'s, 'a> Cbs<'s, 'a> {
                 Heuristic::Zero
             },
             targets: config.targets && config.k_robust == 0,
+            // Both reason with tile distances (Manhattan-optimal paths, earliest arrivals on the
+            // tile graph): sound on the plain grid only, not over (tile, heading) states.
+            rectangles: config.rectangles && config.k_robust == 0 && sh.states.is_grid(),
+            corridors: config.corridors && config.k_robust == 0 && sh.states.is_grid(),
             objective: config.objective,
             k_robust: config.k_robust,
             bytes: 0,
             byte_limit: config.memory_limit_mib.map(|m| m << 20),
             node_limit,
             low: LowLevel::new(),
+            arrival: ArrivalScratch::default(),
+            arrival_cache: FxHashMap::default(),
             finder: ConflictFinder::new(n),
             table: ConstraintTable::default(),
             cat: AvoidanceTable::default(),
-            mark: MddScratch::new(sh.states.num_states()),
+            cat_paths: Vec::new(),
+            mark: MddScratch::new(sh.states.num_states())
+                .keeping_levels(sh.states.is_grid() && config.k_robust == 0 && (config.rectangles || config.corridors)),
             tree: Vec::new(),
             open: Open::new(config.suboptimality),
             pair_cache: FxHashMap::default(),
@@ -477,6 +545,7 @@ impl<'s, 'a> Cbs<'s, 'a> {
         let k = self.agents.len();
         // Root: shortest paths, each avoiding conflicts with the ones already planned.
         self.cat.reset(self.sh.semantics, self.sh.graph.num_vertices());
+        self.cat_paths.clear();
         let mut root_paths = Vec::with_capacity(k);
         for i in 0..k {
             if self.sh.timed_out() {
@@ -487,6 +556,7 @@ impl<'s, 'a> Cbs<'s, 'a> {
                 Search::Found(p) => {
                     let (path, states) = self.project(p);
                     self.cat.add_path(&path);
+                    self.cat_paths.push(Some(path.clone()));
                     root_paths.push(Replanned { agent: i, path, states, mdd: None });
                 }
                 Search::Timeout => return Ended::TimeLimit,
@@ -532,7 +602,8 @@ impl<'s, 'a> Cbs<'s, 'a> {
             let conflicts = std::mem::take(&mut self.tree[id as usize].conflicts);
             // The list is freed with this node's expansion (or counted again if it is stored back).
             self.bytes = self.bytes.saturating_sub(conflict_bytes(&conflicts));
-            let classes: Vec<Cardinality> = conflicts.iter().map(|c| self.cardinality(&locs, &paths, c)).collect();
+            let classified: Vec<Classified> = conflicts.iter().map(|c| self.classify(&locs, &paths, c)).collect();
+            let classes: Vec<Cardinality> = classified.iter().map(|c| c.class).collect();
             if self.tree[id as usize].h.is_none() {
                 let h = match self.heuristic {
                     Heuristic::Cg => self.cg(&conflicts, &classes),
@@ -552,24 +623,23 @@ impl<'s, 'a> Cbs<'s, 'a> {
                     continue;
                 }
             }
-            let pick = classes
-                .iter()
-                .position(|k| *k == Cardinality::Cardinal)
-                .or_else(|| classes.iter().position(|k| *k == Cardinality::SemiCardinal))
+            // The earliest of the conflicts of the highest (cardinality, kind).
+            let pick = (0..classified.len())
+                .max_by_key(|&i| (classified[i].class.rank(), classified[i].kind, std::cmp::Reverse(i)))
                 .unwrap_or(0);
-            let conflict = conflicts[pick];
+            let chosen = classified[pick];
+            match chosen.kind {
+                SplitKind::Rectangle => self.stats.rectangle_splits += 1,
+                SplitKind::Corridor => self.stats.corridor_splits += 1,
+                SplitKind::Plain | SplitKind::Target => {}
+            }
             self.stats.expanded += 1;
             let mut children = Vec::with_capacity(2);
-            for (agent, constraint) in self.split_of(&paths, &conflict) {
+            for (agent, constraint) in chosen.split {
                 last_agent = self.agents[agent];
                 self.load_constraints(id, agent);
                 self.table.add(constraint);
-                self.cat.reset(self.sh.semantics, self.sh.graph.num_vertices());
-                for (j, p) in paths.iter().enumerate() {
-                    if j != agent {
-                        self.cat.add_path(p);
-                    }
-                }
+                self.sync_cat(&paths, agent);
                 let (path, states) = match self.plan_agent(agent) {
                     Search::Found(p) => self.project(p),
                     Search::NoPath => continue,
@@ -579,7 +649,7 @@ impl<'s, 'a> Cbs<'s, 'a> {
                 let mut child_paths = paths.clone();
                 child_paths[agent] = path.clone();
                 let child_g = self.objective.of(&child_paths);
-                let child_conflicts = self.find_conflicts(&child_paths);
+                let child_conflicts = self.child_conflicts(&conflicts, &child_paths, agent);
                 children.push((agent, constraint, path, child_g, child_conflicts, same_cost, states));
             }
             // Bypass (Boyarski et al. 2015): a child as cheap as the node with fewer conflicts
@@ -698,7 +768,13 @@ impl<'s, 'a> Cbs<'s, 'a> {
             base.push(cs);
         }
         let sum = cost_of(&paths[a]) + cost_of(&paths[b]);
-        let config = CbsConfig { heuristic: Heuristic::Cg, targets: self.targets, ..CbsConfig::default() };
+        let config = CbsConfig {
+            heuristic: Heuristic::Cg,
+            targets: self.targets,
+            rectangles: self.rectangles,
+            corridors: self.corridors,
+            ..CbsConfig::default()
+        };
         let mut sub = Cbs::new(self.sh, vec![self.agents[a], self.agents[b]], base, &config, Some(PAIR_NODE_LIMIT));
         let ended = sub.run();
         let sub_stats = sub.stats();
@@ -791,6 +867,7 @@ impl<'s, 'a> Cbs<'s, 'a> {
             // after its last level, so the levels up to the last one are enough).
             Constraint::VertexFrom { v, t } => (t as usize..mdd.len()).any(|s| mdd.singleton(s as u32) == Some(v)),
             Constraint::Range { v, t0, t1 } => (t0..=t1).any(|s| mdd.singleton(s) == Some(v)),
+            Constraint::Barrier { .. } => c.barrier_cells().any(|(v, t)| mdd.singleton(t) == Some(v)),
         }
     }
 
@@ -802,6 +879,42 @@ impl<'s, 'a> Cbs<'s, 'a> {
         } else {
             self.finder.find(paths, self.sh.semantics, usize::MAX)
         }
+    }
+
+    /// Makes the conflict-avoidance table hold `paths` except `agent`'s, updating only the paths
+    /// that differ from what it holds (by pointer: paths are shared, never changed).
+    fn sync_cat(&mut self, paths: &[Path], agent: usize) {
+        for (j, p) in paths.iter().enumerate() {
+            let want = (j != agent).then_some(p);
+            let same = match (&self.cat_paths[j], want) {
+                (Some(have), Some(w)) => Rc::ptr_eq(have, w),
+                (None, None) => true,
+                _ => false,
+            };
+            if same {
+                continue;
+            }
+            if let Some(old) = self.cat_paths[j].take() {
+                self.cat.remove_path(&old);
+            }
+            if let Some(w) = want {
+                self.cat.add_path(w);
+                self.cat_paths[j] = Some(w.clone());
+            }
+        }
+    }
+
+    /// The conflicts of a child that replans `agent`'s path, from its parent's: the parent's
+    /// conflicts between the other agents and those of the new path (or, with K-robustness, all
+    /// found anew).
+    fn child_conflicts(&mut self, parent: &[Conflict], paths: &[Path], agent: usize) -> Vec<Conflict> {
+        if self.k_robust > 0 {
+            return self.find_conflicts(paths);
+        }
+        let mut out: Vec<Conflict> = parent.iter().filter(|c| c.a != agent && c.b != agent).copied().collect();
+        self.finder.find_for(paths, agent, self.sh.semantics, &mut out);
+        out.sort_unstable();
+        out
     }
 
     /// How CBS splits on `c` in this search (with target reasoning when enabled).
@@ -820,8 +933,74 @@ impl<'s, 'a> Cbs<'s, 'a> {
         split
     }
 
-    fn cardinality(&mut self, locs: &[PathLoc], paths: &[Path], c: &Conflict) -> Cardinality {
-        let [(a, ca), (b, cb)] = self.split_of(paths, c);
+    /// The split CBS uses for `c` and its cardinality: the plain (or target) split, or a rectangle
+    /// split (see [`crate::rectangle`]) when that one is at least as cardinal.
+    fn classify(&mut self, locs: &[PathLoc], paths: &[Path], c: &Conflict) -> Classified {
+        let split = self.split_of(paths, c);
+        let class = self.cardinality(locs, split);
+        // Plain: the conflict's own split, or (m2u, one agent entering where the other was) its
+        // range split; anything else is a target split.
+        let plain = split == c.split() || crate::m2u_split::range_split(c) == Some(split);
+        let kind = if plain { SplitKind::Plain } else { SplitKind::Target };
+        // A corridor split replaces even a cardinal plain one: each child then costs more by the
+        // whole wait for the other agent instead of by one step.
+        if self.corridors && kind == SplitKind::Plain {
+            let (pa, pb) = (&paths[c.a][..], &paths[c.b][..]);
+            let sh = self.sh;
+            // Cached per path (its location fixes its agent's constraints) and vertex.
+            let earliest = |i: usize, e: VertexId, limit: u32| {
+                let agent = [c.a, c.b][i];
+                if let Some(&t) = self.arrival_cache.get(&(locs[agent], e)) {
+                    return t;
+                }
+                self.load_constraints(locs[agent].0, agent);
+                let start = sh.starts[self.agents[agent]];
+                let t = corridor::earliest_arrival(&sh.graph, &self.table, start, e, limit, &mut self.arrival);
+                self.arrival_cache.insert((locs[agent], e), t);
+                self.bytes += 32;
+                t
+            };
+            let found = corridor::find(&sh.graph, &mut sh.corridors.borrow_mut(), c, pa, pb, earliest);
+            if let Some(split) = found {
+                let [(a, Constraint::Range { v: va, t1: ra, .. }), (b, Constraint::Range { v: vb, t1: rb, .. })] =
+                    split
+                else {
+                    unreachable!("corridor splits are range constraints")
+                };
+                let (ma, mb) = (self.mdd(locs[a]), self.mdd(locs[b]));
+                let g = &self.sh.graph;
+                let cclass = match (corridor::range_raises(g, &ma, va, ra), corridor::range_raises(g, &mb, vb, rb)) {
+                    (true, true) => Cardinality::Cardinal,
+                    (false, false) => Cardinality::NonCardinal,
+                    _ => Cardinality::SemiCardinal,
+                };
+                if cclass.rank() >= class.rank() {
+                    return Classified { class: cclass, kind: SplitKind::Corridor, split };
+                }
+            }
+        }
+        if self.rectangles && kind == SplitKind::Plain && class != Cardinality::Cardinal {
+            if let ConflictKind::Vertex { v } = c.kind {
+                let (ma, mb) = (self.mdd(locs[c.a]), self.mdd(locs[c.b]));
+                let side = |agent: usize, mdd| rectangle::Side { agent, path: &paths[agent][..], mdd };
+                let width = self.sh.instance.grid.width();
+                if let Some(r) = rectangle::find(width, v, c.t, &side(c.a, &ma), &side(c.b, &mb)) {
+                    let rclass = match r.raises {
+                        [true, true] => Cardinality::Cardinal,
+                        [false, false] => Cardinality::NonCardinal,
+                        _ => Cardinality::SemiCardinal,
+                    };
+                    if rclass.rank() >= class.rank() {
+                        return Classified { class: rclass, kind: SplitKind::Rectangle, split: r.split };
+                    }
+                }
+            }
+        }
+        Classified { class, kind, split }
+    }
+
+    fn cardinality(&mut self, locs: &[PathLoc], split: [(usize, Constraint); 2]) -> Cardinality {
+        let [(a, ca), (b, cb)] = split;
         match (self.raises_cost(locs[a], ca), self.raises_cost(locs[b], cb)) {
             (true, true) => Cardinality::Cardinal,
             (false, false) => Cardinality::NonCardinal,

@@ -10,17 +10,18 @@
 //!
 //! Files, one concept each: [`constraints`] (constraints and the per-agent table),
 //! [`conflicts`] (detection and sound splits), [`m2u_split`] (the range split of m2u's
-//! enter-occupied conflict), [`state_graph`] (the motion model: plain grid or (tile, heading)
-//! states), [`low_level`] (space-time A* over states), [`heuristics`] (BFS distances),
-//! [`avoidance`] (conflict-avoidance table), [`mdd`] (MDDs for ICBS), [`vertex_cover`] (CG/WDG
-//! covers), [`cbs`] (the high level, one for every motion model), [`rotation`] (rotation-aware
-//! planning with it), [`brute_force`] (the reference).
+//! enter-occupied conflict), [`rectangle`] and [`corridor`] (symmetry reasoning), [`state_graph`]
+//! (the motion model: plain grid or (tile, heading) states), [`low_level`] (space-time A* over
+//! states), [`heuristics`] (BFS distances), [`avoidance`] (conflict-avoidance table), [`mdd`]
+//! (MDDs for ICBS), [`vertex_cover`] (CG/WDG covers), [`cbs`] (the high level, one for every
+//! motion model), [`rotation`] (rotation-aware planning with it), [`brute_force`] (the reference).
 
 pub mod avoidance;
 pub mod brute_force;
 pub mod cbs;
 pub mod conflicts;
 pub mod constraints;
+pub mod corridor;
 pub mod graph;
 mod hashing;
 pub mod heuristics;
@@ -29,6 +30,7 @@ pub mod m2u_split;
 pub mod mdd;
 mod open;
 pub mod outcome;
+pub mod rectangle;
 pub mod rotation;
 pub mod state_graph;
 pub mod vertex_cover;

@@ -16,8 +16,10 @@
 //!
 //! Only what the classification needs is kept once the MDD is built: per level, the one vertex
 //! of a singleton level (a few bytes per level, and one allocation per MDD, so that the many
-//! MDDs of a large constraint tree are cheap to hold and to free). The levels are built in
-//! scratch space reused between builds ([`MddScratch`]).
+//! MDDs of a large constraint tree are cheap to hold and to free); and, where the scratch space
+//! asks for it ([`MddScratch::keeping_levels`]: rectangle and corridor reasoning look at whole
+//! levels), each level's vertices, in two flat arrays. The levels are built in scratch space
+//! reused between builds ([`MddScratch`]).
 
 use crate::constraints::ConstraintTable;
 use crate::state_graph::{StateGraph, StateId};
@@ -30,6 +32,9 @@ const NOT_SINGLE: VertexId = VertexId::MAX;
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Mdd {
     single: Vec<VertexId>,
+    /// When kept: level t's vertices are `vertices[first[t]..first[t + 1]]`, sorted.
+    first: Vec<u32>,
+    vertices: Vec<VertexId>,
 }
 
 /// Scratch space for [`Mdd::build`], reused between builds so that a build allocates only the
@@ -42,6 +47,8 @@ pub struct MddScratch {
     states: Vec<StateId>,
     /// Level t is `states[first[t]..first[t + 1]]`.
     first: Vec<usize>,
+    /// Whether the MDDs built keep their levels' vertices.
+    keep_levels: bool,
 }
 
 const DEAD: StateId = StateId::MAX;
@@ -50,6 +57,12 @@ impl MddScratch {
     /// Scratch space for a graph of `num_states` states.
     pub fn new(num_states: usize) -> MddScratch {
         MddScratch { mark: vec![u32::MAX; num_states], ..MddScratch::default() }
+    }
+
+    /// The same, with the MDDs built keeping their levels' vertices ([`Mdd::level`]).
+    pub fn keeping_levels(mut self, keep: bool) -> MddScratch {
+        self.keep_levels = keep;
+        self
     }
 }
 
@@ -66,7 +79,7 @@ impl Mdd {
         cost: u32,
         scratch: &mut MddScratch,
     ) -> Mdd {
-        let MddScratch { mark, states, first } = scratch;
+        let MddScratch { mark, states, first, keep_levels } = scratch;
         states.clear();
         first.clear();
         first.push(0);
@@ -140,7 +153,27 @@ impl Mdd {
             })
             .collect::<Vec<VertexId>>();
         debug_assert_eq!(single[cost as usize], goal);
-        Mdd { single }
+        let (mut level_first, mut vertices) = (Vec::new(), Vec::new());
+        if *keep_levels {
+            level_first.reserve(first.len());
+            level_first.push(0);
+            for w in first.windows(2) {
+                let at = vertices.len();
+                vertices.extend(states[w[0]..w[1]].iter().filter(|&&s| s != DEAD).map(|&s| graph.vertex_of(s)));
+                vertices[at..].sort_unstable();
+                let mut n = at;
+                for i in at..vertices.len() {
+                    if i == at || vertices[i] != vertices[n - 1] {
+                        vertices[n] = vertices[i];
+                        n += 1;
+                    }
+                }
+                vertices.truncate(n);
+                level_first.push(vertices.len() as u32);
+            }
+            vertices.shrink_to_fit();
+        }
+        Mdd { single, first: level_first, vertices }
     }
 
     /// The only vertex the agent can be at at time `t` when all states of level t stand on one
@@ -151,9 +184,25 @@ impl Mdd {
         (v != NOT_SINGLE).then_some(v)
     }
 
+    /// The vertices of level `t` (`t` at most the MDD's cost), sorted; built with
+    /// [`MddScratch::keeping_levels`] (else empty).
+    pub fn level(&self, t: u32) -> &[VertexId] {
+        debug_assert!(!self.first.is_empty(), "an MDD built without its levels");
+        match (self.first.get(t as usize), self.first.get(t as usize + 1)) {
+            (Some(&a), Some(&b)) => &self.vertices[a as usize..b as usize],
+            _ => &[],
+        }
+    }
+
+    /// True when some path of the MDD is at `v` at time `t` (`t` at most the MDD's cost; built
+    /// with [`MddScratch::keeping_levels`]).
+    pub fn contains(&self, t: u32, v: VertexId) -> bool {
+        self.level(t).binary_search(&v).is_ok()
+    }
+
     /// An estimate of the heap memory the MDD holds, bytes.
     pub fn heap_bytes(&self) -> u64 {
-        4 * self.single.capacity() as u64
+        4 * (self.single.capacity() + self.first.capacity() + self.vertices.capacity()) as u64
     }
 
     /// Number of levels (cost + 1).

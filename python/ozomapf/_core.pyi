@@ -183,6 +183,7 @@ def solve(
     k_robust: int = 0,
     heuristic: str = "cg",
     targets: bool = True,
+    symmetry: bool = True,
 ) -> SolveOutcome: ...
 def optimal_cost_brute_force(
     instance: Instance, semantics: str = "standard", max_states: int = 1000000

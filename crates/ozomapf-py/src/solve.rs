@@ -98,11 +98,12 @@ pub(crate) fn outcome_to_py(py: Python<'_>, outcome: SolveOutcome) -> PyResult<P
 /// `time_limit_s` seconds of wall-clock time (`None`: no limit). Keyword options: `suboptimality`
 /// w >= 1 (a plan within w of the lower bound it reports; 1: optimal), `objective` (`soc` or
 /// `makespan`), `k_robust` K (no two agents at one vertex within K steps), `heuristic` (`cg`,
-/// `wdg` or `zero`) and `targets` (target reasoning).
+/// `wdg` or `zero`), `targets` (target reasoning) and `symmetry` (rectangle and corridor
+/// reasoning).
 #[pyfunction]
 #[pyo3(signature = (
     instance, semantics = "standard", time_limit_s = None, seed = 0, *, suboptimality = 1.0, objective = "soc",
-    k_robust = 0, heuristic = "cg", targets = true
+    k_robust = 0, heuristic = "cg", targets = true, symmetry = true
 ))]
 #[allow(clippy::too_many_arguments)]
 fn solve(
@@ -116,6 +117,7 @@ fn solve(
     k_robust: u32,
     heuristic: &str,
     targets: bool,
+    symmetry: bool,
 ) -> PyResult<PySolveOutcome> {
     if !(suboptimality.is_finite() && suboptimality >= 1.0) {
         return Err(value_error(format!("the suboptimality must be a number >= 1, not {suboptimality}")));
@@ -131,7 +133,16 @@ fn solve(
         "zero" => Heuristic::Zero,
         other => return Err(value_error(format!("unknown heuristic '{other}' (expected cg, wdg or zero)"))),
     };
-    let config = CbsConfig { heuristic, targets, suboptimality, objective, k_robust, ..CbsConfig::default() };
+    let config = CbsConfig {
+        heuristic,
+        targets,
+        rectangles: symmetry,
+        corridors: symmetry,
+        suboptimality,
+        objective,
+        k_robust,
+        ..CbsConfig::default()
+    };
     let time_limit = time_limit(time_limit_s)?;
     let opts = SolveOptions { semantics: crate::model::semantics(semantics)?, time_limit, seed };
     let outcome = py.detach(|| ozomapf_solve::solve_with(&instance.inner, &opts, &config));

@@ -43,11 +43,12 @@ EXAMPLES = """
   ozomapf bench empty-16-16.map --scen-dir scen-even --agents 10:40:5 --compare pymapf
 """
 
-# --solver: the CBS variants (high-level heuristic, target reasoning).
-SOLVERS: dict[str, tuple[str, bool]] = {
-    "cbs": ("cg", True),
-    "cbs-wdg": ("wdg", True),
-    "icbs": ("zero", False),
+# --solver: the CBS variants (high-level heuristic, target reasoning, rectangle and corridor
+# reasoning).
+SOLVERS: dict[str, tuple[str, bool, bool]] = {
+    "cbs": ("cg", True, True),
+    "cbs-wdg": ("wdg", True, True),
+    "icbs": ("zero", False, False),
 }
 # Extra seconds a child may take beyond the time limit (start-up, loading, validation) before it
 # is killed and counted as a failure.
@@ -89,8 +90,8 @@ def add_solver_options(p: argparse.ArgumentParser) -> None:
         "--solver",
         choices=sorted(SOLVERS),
         default="cbs",
-        help="cbs: CBS with the CG heuristic and target reasoning (default); cbs-wdg: with the WDG heuristic; "
-        "icbs: no heuristic, no target reasoning",
+        help="cbs: CBS with the CG heuristic, target, rectangle and corridor reasoning (default); cbs-wdg: with "
+        "the WDG heuristic; icbs: plain ICBS (no heuristic, no target, rectangle or corridor reasoning)",
     )
     p.add_argument(
         "--suboptimality",
@@ -130,7 +131,7 @@ def solve_instance(
             objective=objective,
             k_robust=k_robust,
         )
-    heuristic, targets = SOLVERS[solver]
+    heuristic, targets, symmetry = SOLVERS[solver]
     return ozomapf.run_solver(
         lambda: _core.solve(
             instance,
@@ -142,6 +143,7 @@ def solve_instance(
             k_robust=k_robust,
             heuristic=heuristic,
             targets=targets,
+            symmetry=symmetry,
         ),
         instance,
         semantics,

@@ -3,6 +3,8 @@
 //! - [`solve`]: Conflict-Based Search (Sharon et al. 2015) with ICBS conflict prioritisation
 //!   (Boyarski et al. 2015), optimal in sum-of-costs, for standard and move-to-unoccupied (m2u)
 //!   semantics, with costs and conflicts exactly as [`ozomapf_core::validate()`] defines them.
+//! - [`eecbs::solve`]: EECBS (Li, Ruml and Koenig 2021), bounded-suboptimal, for
+//!   `CbsConfig::suboptimality > 1`, with a focal-search low level ([`focal_low_level`]).
 //! - [`brute_force::optimal_cost`]: an independent Dijkstra over joint states, for tests.
 //!
 //! "No plan found" is a [`SolveOutcome::NoPlan`] with a reason, never a panic or an error.
@@ -18,6 +20,8 @@ pub mod brute_force;
 pub mod cbs;
 pub mod conflicts;
 pub mod constraints;
+pub mod eecbs;
+pub mod focal_low_level;
 pub mod graph;
 mod hashing;
 pub mod heuristics;
@@ -47,7 +51,12 @@ pub fn solve(instance: &Instance, opts: &SolveOptions) -> SolveOutcome {
     cbs::solve(instance, opts, &CbsConfig::default())
 }
 
-/// [`solve`] with a choice of high-level heuristic (for benchmarks and experiments).
+/// [`solve`] with a choice of high-level heuristic (for benchmarks and experiments). With
+/// `config.suboptimality > 1` (sum of costs, no K-robustness) the bounded-suboptimal
+/// [`eecbs::solve`] runs; [`cbs::solve`] is the focal CBS for the other objectives.
 pub fn solve_with(instance: &Instance, opts: &SolveOptions, config: &CbsConfig) -> SolveOutcome {
+    if config.suboptimality > 1.0 && config.objective == Objective::Soc && config.k_robust == 0 {
+        return eecbs::solve(instance, opts, config);
+    }
     cbs::solve(instance, opts, config)
 }

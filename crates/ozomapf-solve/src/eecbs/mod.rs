@@ -1,0 +1,507 @@
+//! EECBS (Li, Ruml and Koenig 2021, "EECBS: A Bounded-Suboptimal Search for Multi-Agent Path
+//! Finding", AAAI): bounded-suboptimal CBS in sum-of-costs, for standard and m2u semantics.
+//!
+//! - Low level: a focal search per agent ([`crate::focal_low_level`]) that returns a path costing
+//!   at most w times its lower bound, preferring few conflicts with the other agents' paths (the
+//!   conflict-avoidance table, which knows both semantics).
+//! - High level: explicit estimation search ([`lists`]) over the constraint tree. A node has the
+//!   sum of costs of its paths, cost(N); a lower bound LB(N), the sum over agents of the largest
+//!   lower bound any low-level search returned for the agent on the way from the root (each a
+//!   bound under a subset of the node's constraints, so under its own ones); the number of
+//!   conflicts d(N); and the estimate f^(N) = cost(N) + d(N) * c, where c, the cost of resolving
+//!   one conflict, is learnt online (Thayer, Dionne and Ruml 2011, "Learning Inadmissible
+//!   Heuristics During Search", ICAPS): at every expansion the one-step errors of the best child
+//!   (cost(child) - cost(N) and d(child) - (d(N) - 1)) are averaged over the search, and
+//!   c = mean cost error / (1 - mean distance error).
+//! - Conflicts are split as in CBS ([`crate::conflicts`], with target reasoning), choosing a
+//!   cardinal conflict first, then a semi-cardinal one, then the earliest (ICBS, Boyarski et al.
+//!   2015, IJCAI). A conflict is classified with the MDD (ICBS's test) only for paths known to be
+//!   shortest (cost equal to their lower bound); other paths count as not raising their cost.
+//! - Bypass (Boyarski et al. 2015, as in EECBS): a child that costs no more than its node and has
+//!   fewer conflicts gives the node its path instead of being added.
+//!
+//! Bound: every split is sound (a valid plan of a node's subtree is in one child's subtree), so
+//! the least LB over the unexpanded nodes, `LB_min`, is a lower bound on the optimal cost; the
+//! reported lower bound is the largest `LB_min` seen. Every agent's path costs at most w times its
+//! lower bound (the low level's guarantee; bypass only ever lowers a node's cost), so
+//! cost(N) <= w * LB(N) for every node. A node is taken from FOCAL or OPEN only when its cost is
+//! within w * `LB_min`, and one from CLEANUP has LB(N) = `LB_min`; so the first conflict-free
+//! node taken costs at most w times the reported lower bound.
+
+pub mod lists;
+
+use crate::avoidance::AvoidanceTable;
+use crate::cbs::CbsConfig;
+use crate::conflicts::{Conflict, ConflictFinder};
+use crate::constraints::{Constraint, ConstraintTable};
+use crate::focal_low_level::{FocalLowLevel, FocalQuery, FocalSearch};
+use crate::graph::Graph;
+use crate::heuristics::Heuristics;
+use crate::mdd::Mdd;
+use crate::outcome::{NoPlanReason, SolveOptions, SolveOutcome, SolveStats};
+use lists::{within, EesEntry, EesLists};
+use ozomapf_core::{AgentPath, Instance, Plan, Semantics, SolverInfo, VertexId};
+use std::rc::Rc;
+use std::time::Instant;
+
+pub use lists::Selected;
+
+type Path = Rc<[VertexId]>;
+
+const ROOT: u32 = u32::MAX;
+
+/// The smallest denominator 1 - (mean distance error) of the learnt per-conflict cost: when
+/// resolving a conflict does not, on average, remove one, the estimate saturates instead of
+/// growing without bound.
+const MIN_DISTANCE_DENOMINATOR: f64 = 0.05;
+
+/// A path a node plans for one agent, with its lower bound and its MDD once built.
+struct Replanned {
+    agent: usize,
+    path: Path,
+    /// A lower bound on the agent's cost under the constraints of the node holding this path.
+    lb: u32,
+    mdd: Option<Rc<Mdd>>,
+}
+
+/// A constraint-tree node.
+struct CtNode {
+    parent: u32,
+    /// The constraint this node adds (none at the root).
+    constraint: Option<(usize, Constraint)>,
+    /// The paths this node replans (all of them at the root).
+    paths: Vec<Replanned>,
+    cost: u64,
+    lb: u64,
+    /// The conflicts between the node's paths, earliest first (emptied on expansion).
+    conflicts: Vec<Conflict>,
+}
+
+/// Where an agent's path lives: (node, index into its `paths`).
+type PathLoc = (u32, usize);
+
+enum Ended {
+    Solved { paths: Vec<Path> },
+    Exhausted { agent: usize },
+    TimeLimit,
+}
+
+/// A child of an expansion, before it is added.
+struct Child {
+    agent: usize,
+    constraint: Constraint,
+    path: Path,
+    lb: u32,
+    cost: u64,
+    conflicts: Vec<Conflict>,
+}
+
+struct Eecbs<'a> {
+    instance: &'a Instance,
+    semantics: Semantics,
+    graph: Graph,
+    heur: Heuristics,
+    starts: Vec<VertexId>,
+    goals: Vec<VertexId>,
+    deadline: Option<Instant>,
+    w: f64,
+    targets: bool,
+    low: FocalLowLevel,
+    finder: ConflictFinder,
+    table: ConstraintTable,
+    cat: AvoidanceTable,
+    mark: Vec<u32>,
+    tree: Vec<CtNode>,
+    lists: EesLists,
+    /// Online learning: sums of the one-step cost and distance errors, and their number.
+    cost_error: f64,
+    distance_error: f64,
+    errors: u64,
+    /// Estimated bytes held by the tree, and the budget for them.
+    bytes: u64,
+    byte_limit: Option<u64>,
+    stats: SolveStats,
+}
+
+/// Solves `instance` within `config.suboptimality` of the optimal sum of costs with EECBS (see
+/// the module doc); the plan's stats carry the lower bound it is within w of.
+pub fn solve(instance: &Instance, opts: &SolveOptions, config: &CbsConfig) -> SolveOutcome {
+    let started = Instant::now();
+    let deadline = opts.time_limit.and_then(|d| started.checked_add(d));
+    let mut stats = SolveStats::default();
+    if let Err((agent, problem)) = instance.check() {
+        return SolveOutcome::NoPlan {
+            reason: NoPlanReason::Infeasible { agent, message: problem.to_string() },
+            stats,
+        };
+    }
+    let grid = &instance.grid;
+    let graph = Graph::new(grid);
+    let vertex = |c| grid.vertex(c).unwrap_or(0); // check() put every start and goal on the grid
+    let starts: Vec<VertexId> = instance.agents.iter().map(|a| vertex(a.start)).collect();
+    let goals: Vec<VertexId> = instance.agents.iter().map(|a| vertex(a.goal)).collect();
+    let heur = Heuristics::new(&graph, &goals);
+    let mut sic = 0u64;
+    for (i, a) in instance.agents.iter().enumerate() {
+        let d = heur.table(i)[starts[i] as usize];
+        if d == u32::MAX {
+            let message = format!("agent '{}' cannot reach its goal {} from its start {}", a.name, a.goal, a.start);
+            stats.time_s = started.elapsed().as_secs_f64();
+            return SolveOutcome::NoPlan { reason: NoPlanReason::Infeasible { agent: i, message }, stats };
+        }
+        sic += d as u64;
+    }
+    let n = graph.num_vertices();
+    let mut ee = Eecbs {
+        instance,
+        semantics: opts.semantics,
+        graph,
+        heur,
+        starts,
+        goals,
+        deadline,
+        w: config.suboptimality.max(1.0),
+        targets: config.targets,
+        low: FocalLowLevel::new(),
+        finder: ConflictFinder::new(n),
+        table: ConstraintTable::default(),
+        cat: AvoidanceTable::default(),
+        mark: vec![u32::MAX; n],
+        tree: Vec::new(),
+        lists: EesLists::new(config.suboptimality),
+        cost_error: 0.0,
+        distance_error: 0.0,
+        errors: 0,
+        bytes: 0,
+        byte_limit: config.memory_limit_mib.map(|m| m << 20),
+        stats: SolveStats { lower_bound: sic, ..SolveStats::default() },
+    };
+    let ended = ee.run();
+    let mut stats = ee.stats.clone();
+    stats.low_level_expanded = ee.low.expanded;
+    stats.low_level_calls = ee.low.calls;
+    stats.time_s = started.elapsed().as_secs_f64();
+    match ended {
+        Ended::Solved { paths } => {
+            let cost: u64 = paths.iter().map(|p| cost_of(p)).sum();
+            let plan = ee.make_plan(&paths, opts.seed, &stats);
+            SolveOutcome::Solved { plan, cost, stats }
+        }
+        Ended::Exhausted { agent } => {
+            let message = format!(
+                "no plan exists under {} semantics: every branch of the conflict-based search ended without a path",
+                ee.semantics
+            );
+            SolveOutcome::NoPlan { reason: NoPlanReason::Infeasible { agent, message }, stats }
+        }
+        Ended::TimeLimit => {
+            SolveOutcome::NoPlan { reason: NoPlanReason::TimeLimit { lower_bound: stats.lower_bound }, stats }
+        }
+    }
+}
+
+fn cost_of(path: &[VertexId]) -> u64 {
+    path.len() as u64 - 1
+}
+
+/// The heap memory of a conflict list, bytes.
+fn conflict_bytes(c: &Vec<Conflict>) -> u64 {
+    (std::mem::size_of::<Conflict>() * c.capacity()) as u64
+}
+
+fn stats_json(s: &SolveStats) -> serde_json::Map<String, serde_json::Value> {
+    let mut m = serde_json::Map::new();
+    m.insert("expanded".into(), s.expanded.into());
+    m.insert("generated".into(), s.generated.into());
+    m.insert("low_level_expanded".into(), s.low_level_expanded.into());
+    m.insert("low_level_calls".into(), s.low_level_calls.into());
+    m.insert("time_s".into(), s.time_s.into());
+    m.insert("lower_bound".into(), s.lower_bound.into());
+    m
+}
+
+impl Eecbs<'_> {
+    fn timed_out(&self) -> bool {
+        self.deadline.is_some_and(|d| Instant::now() >= d)
+    }
+
+    fn make_plan(&self, paths: &[Path], seed: u64, stats: &SolveStats) -> Plan {
+        let grid = &self.instance.grid;
+        let mut plan = Plan {
+            paths: self
+                .instance
+                .agents
+                .iter()
+                .zip(paths)
+                .map(|(a, p)| AgentPath {
+                    name: Some(a.name.clone()),
+                    cells: p.iter().map(|&v| grid.cell(v)).collect(),
+                })
+                .collect(),
+            semantics: Some(self.semantics),
+            objective: Some("soc".to_string()),
+            ..Plan::default()
+        };
+        plan.trim();
+        plan.stated_cost = Some(paths.iter().map(|p| cost_of(p)).sum());
+        plan.stated_makespan = Some(paths.iter().map(|p| cost_of(p)).max().unwrap_or(0));
+        plan.solver = Some(SolverInfo {
+            name: "eecbs".to_string(),
+            version: ozomapf_core::VERSION.to_string(),
+            seed,
+            stats: stats_json(stats),
+        });
+        plan
+    }
+
+    /// A path for agent `i` under `self.table` within w of its shortest, avoiding `self.cat`.
+    fn plan_agent(&mut self, i: usize) -> FocalSearch {
+        let q = FocalQuery {
+            start: self.starts[i],
+            goal: self.goals[i],
+            h: self.heur.table(i),
+            constraints: &self.table,
+            cat: &self.cat,
+            w: self.w,
+            deadline: self.deadline,
+        };
+        self.low.search(&self.graph, &q)
+    }
+
+    /// The estimate f^ of a node of cost `cost` with `d` conflicts.
+    fn fhat(&self, cost: u64, d: usize) -> u64 {
+        if self.errors == 0 {
+            return cost;
+        }
+        let n = self.errors as f64;
+        let per_conflict =
+            (self.cost_error / n).max(0.0) / (1.0 - self.distance_error / n).max(MIN_DISTANCE_DENOMINATOR);
+        cost + (d as f64 * per_conflict).round() as u64
+    }
+
+    fn queue(&mut self, id: u32) {
+        let node = &self.tree[id as usize];
+        let fhat = self.fhat(node.cost, node.conflicts.len());
+        let node = &self.tree[id as usize];
+        self.lists.push(EesEntry { id, lb: node.lb, cost: node.cost, fhat, conflicts: node.conflicts.len() });
+    }
+
+    fn run(&mut self) -> Ended {
+        let k = self.instance.agents.len();
+        self.cat.reset(self.semantics, self.graph.num_vertices());
+        let mut root = Vec::with_capacity(k);
+        for i in 0..k {
+            self.load_constraints(ROOT, i);
+            match self.plan_agent(i) {
+                FocalSearch::Found { path, lower_bound } => {
+                    self.cat.add_path(&path);
+                    root.push(Replanned { agent: i, path: Path::from(path), lb: lower_bound, mdd: None });
+                }
+                FocalSearch::Timeout => return Ended::TimeLimit,
+                FocalSearch::NoPath => return Ended::Exhausted { agent: i },
+            }
+            if self.timed_out() {
+                return Ended::TimeLimit;
+            }
+        }
+        let paths: Vec<&[VertexId]> = root.iter().map(|r| &r.path[..]).collect();
+        let cost = paths.iter().map(|p| cost_of(p)).sum();
+        let conflicts = self.finder.find(&paths, self.semantics, usize::MAX);
+        let lb = root.iter().map(|r| r.lb as u64).sum::<u64>();
+        self.bytes += conflict_bytes(&conflicts) + root.iter().map(|r| 4 * r.path.len() as u64 + 48).sum::<u64>();
+        self.tree.push(CtNode { parent: ROOT, constraint: None, paths: root, cost, lb, conflicts });
+        self.stats.lower_bound = self.stats.lower_bound.max(lb);
+        self.stats.generated = 1;
+        self.queue(0);
+
+        let mut last_agent = 0;
+        while let Some((entry, _, lb_min)) = self.lists.select() {
+            self.stats.lower_bound = self.stats.lower_bound.max(lb_min);
+            if self.timed_out() || self.byte_limit.is_some_and(|l| self.bytes >= l) {
+                return Ended::TimeLimit;
+            }
+            let id = entry.id;
+            let locs = self.path_locs(id);
+            let paths: Vec<Path> = locs.iter().map(|&(n, s)| self.tree[n as usize].paths[s].path.clone()).collect();
+            if self.tree[id as usize].conflicts.is_empty() {
+                debug_assert!(entry.cost <= within(self.stats.lower_bound, self.w));
+                return Ended::Solved { paths };
+            }
+            let conflicts = std::mem::take(&mut self.tree[id as usize].conflicts);
+            self.bytes = self.bytes.saturating_sub(conflict_bytes(&conflicts));
+            let conflict = self.choose_conflict(&locs, &paths, &conflicts);
+            self.stats.expanded += 1;
+            let node_cost = self.tree[id as usize].cost;
+            let mut children: Vec<Child> = Vec::with_capacity(2);
+            for (agent, constraint) in self.split_of(&paths, &conflict) {
+                last_agent = agent;
+                self.load_constraints(id, agent);
+                self.table.add(constraint);
+                self.cat.reset(self.semantics, self.graph.num_vertices());
+                for (j, p) in paths.iter().enumerate() {
+                    if j != agent {
+                        self.cat.add_path(p);
+                    }
+                }
+                let (path, low_lb) = match self.plan_agent(agent) {
+                    FocalSearch::Found { path, lower_bound } => (Path::from(path), lower_bound),
+                    FocalSearch::NoPath => continue,
+                    FocalSearch::Timeout => return Ended::TimeLimit,
+                };
+                let (n, s) = locs[agent];
+                let lb = low_lb.max(self.tree[n as usize].paths[s].lb);
+                let cost = node_cost - cost_of(&paths[agent]) + cost_of(&path);
+                let mut child_paths = paths.clone();
+                child_paths[agent] = path.clone();
+                let conflicts = self.finder.find(&child_paths, self.semantics, usize::MAX);
+                children.push(Child { agent, constraint, path, lb, cost, conflicts });
+            }
+            // Bypass: the path satisfies the node's constraints (and one more), costs no more
+            // than the agent's current one, and the node keeps the agent's lower bound.
+            if let Some(pos) = children.iter().position(|c| c.cost <= node_cost && c.conflicts.len() < conflicts.len())
+            {
+                let child = children.swap_remove(pos);
+                self.bytes += conflict_bytes(&child.conflicts) + 4 * child.path.len() as u64 + 48;
+                let (n, s) = locs[child.agent];
+                let lb = self.tree[n as usize].paths[s].lb;
+                let node = &mut self.tree[id as usize];
+                match node.paths.iter_mut().find(|r| r.agent == child.agent) {
+                    Some(r) => {
+                        r.path = child.path;
+                        r.mdd = None;
+                    }
+                    None => node.paths.push(Replanned { agent: child.agent, path: child.path, lb, mdd: None }),
+                }
+                node.cost = child.cost;
+                node.conflicts = child.conflicts;
+                self.queue(id);
+                continue;
+            }
+            // Online learning from the best child (least cost, then fewest conflicts).
+            if let Some(best) = children.iter().min_by_key(|c| (c.cost, c.conflicts.len())) {
+                self.cost_error += best.cost as f64 - node_cost as f64;
+                self.distance_error += best.conflicts.len() as f64 - (conflicts.len() as f64 - 1.0);
+                self.errors += 1;
+            }
+            let node_lb = self.tree[id as usize].lb;
+            for c in children {
+                let (n, s) = locs[c.agent];
+                let old_lb = self.tree[n as usize].paths[s].lb;
+                let lb = node_lb - old_lb as u64 + c.lb as u64;
+                let child = self.tree.len() as u32;
+                self.bytes += (std::mem::size_of::<CtNode>() + std::mem::size_of::<Replanned>() + 4 * c.path.len() + 40)
+                    as u64
+                    + conflict_bytes(&c.conflicts);
+                self.tree.push(CtNode {
+                    parent: id,
+                    constraint: Some((c.agent, c.constraint)),
+                    paths: vec![Replanned { agent: c.agent, path: c.path, lb: c.lb, mdd: None }],
+                    cost: c.cost,
+                    lb,
+                    conflicts: c.conflicts,
+                });
+                self.queue(child);
+                self.stats.generated += 1;
+            }
+        }
+        Ended::Exhausted { agent: last_agent }
+    }
+
+    /// The conflict to split on: the earliest cardinal one, else the earliest semi-cardinal one,
+    /// else the earliest.
+    fn choose_conflict(&mut self, locs: &[PathLoc], paths: &[Path], conflicts: &[Conflict]) -> Conflict {
+        let mut semi = None;
+        for c in conflicts {
+            let [(a, ca), (b, cb)] = self.split_of(paths, c);
+            match (self.raises_cost(locs[a], ca), self.raises_cost(locs[b], cb)) {
+                (true, true) => return *c,
+                (true, false) | (false, true) if semi.is_none() => semi = Some(*c),
+                _ => {}
+            }
+        }
+        semi.unwrap_or(conflicts[0])
+    }
+
+    /// True when adding `c` to the agent's constraints is known to raise its cost: its path at
+    /// `loc` is a shortest one (its cost is its lower bound) and its MDD has width one at the
+    /// constrained vertex (or edge). False when unknown.
+    fn raises_cost(&mut self, loc: PathLoc, c: Constraint) -> bool {
+        let (node, slot) = loc;
+        let r = &self.tree[node as usize].paths[slot];
+        if cost_of(&r.path) != r.lb as u64 {
+            return false;
+        }
+        let mdd = self.mdd(loc);
+        match c {
+            Constraint::Vertex { v, t } => mdd.singleton(t) == Some(v),
+            Constraint::Edge { from, to, t } => mdd.singleton(t - 1) == Some(from) && mdd.singleton(t) == Some(to),
+            Constraint::FinishAfter { t } => (mdd.len() as u32) <= t + 1,
+            Constraint::VertexFrom { v, t } => (t as usize..mdd.len()).any(|s| mdd.singleton(s as u32) == Some(v)),
+            Constraint::Range { v, t0, t1 } => (t0..=t1).any(|s| mdd.singleton(s) == Some(v)),
+        }
+    }
+
+    /// The MDD of the (shortest) path at `loc`, built on first use under the constraints of the
+    /// node holding it.
+    fn mdd(&mut self, loc: PathLoc) -> Rc<Mdd> {
+        let (node, slot) = loc;
+        if let Some(m) = &self.tree[node as usize].paths[slot].mdd {
+            return m.clone();
+        }
+        let agent = self.tree[node as usize].paths[slot].agent;
+        let cost = cost_of(&self.tree[node as usize].paths[slot].path) as u32;
+        self.load_constraints(node, agent);
+        let mdd = Rc::new(Mdd::build(
+            &self.graph,
+            self.starts[agent],
+            self.goals[agent],
+            self.heur.table(agent),
+            &self.table,
+            cost,
+            &mut self.mark,
+        ));
+        self.bytes += mdd.heap_bytes() + 48;
+        self.tree[node as usize].paths[slot].mdd = Some(mdd.clone());
+        mdd
+    }
+
+    fn split_of(&self, paths: &[Path], c: &Conflict) -> [(usize, Constraint); 2] {
+        if self.targets {
+            c.split_target(|i| paths[i].len(), |i| self.goals[i])
+        } else {
+            c.split()
+        }
+    }
+
+    /// Where each agent's path of node `id` lives, in agent order.
+    fn path_locs(&self, mut id: u32) -> Vec<PathLoc> {
+        let k = self.instance.agents.len();
+        let mut out: Vec<Option<PathLoc>> = vec![None; k];
+        let mut missing = k;
+        while id != ROOT && missing > 0 {
+            let node = &self.tree[id as usize];
+            for (slot, r) in node.paths.iter().enumerate() {
+                if out[r.agent].is_none() {
+                    out[r.agent] = Some((id, slot));
+                    missing -= 1;
+                }
+            }
+            id = node.parent;
+        }
+        out.into_iter().map(|l| l.unwrap_or((0, 0))).collect()
+    }
+
+    /// Loads agent `agent`'s constraints at node `id` (none at `ROOT`) into `self.table`.
+    fn load_constraints(&mut self, mut id: u32, agent: usize) {
+        self.table.reset(self.goals[agent]);
+        while id != ROOT {
+            let node = &self.tree[id as usize];
+            if let Some((a, c)) = node.constraint {
+                if a == agent {
+                    self.table.add(c);
+                }
+            }
+            id = node.parent;
+        }
+    }
+}

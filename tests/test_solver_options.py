@@ -62,7 +62,7 @@ def test_cli_solve_options(tmp_path: Path, name: str) -> None:
     assert plain.code == 0, plain.err
     base = ozomapf.validate(inst, ozomapf.read_plan(tmp_path / "plain.json", inst).plan)
     sub = run_cli("solve", instance, "--suboptimality", "1.2", "-o", tmp_path / "sub.json")
-    assert sub.code == 0 and "lower bound" in sub.err and "focal-cbs" in sub.err, sub.err
+    assert sub.code == 0 and "lower bound" in sub.err and "eecbs" in sub.err, sub.err
     v = ozomapf.validate(inst, ozomapf.read_plan(tmp_path / "sub.json", inst).plan)
     assert v.ok and base.soc <= v.soc <= 1.2 * base.soc
     ms = run_cli("solve", instance, "--objective", "makespan", "-o", tmp_path / "ms.json")

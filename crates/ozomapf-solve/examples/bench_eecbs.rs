@@ -1,7 +1,7 @@
 //! EECBS beside the old high-level-only focal CBS on a MovingAI ladder, in one run (not in CI).
 //!
 //! `cargo run --release -p ozomapf-solve --example bench_eecbs -- MAP SCEN K1,K2,.. \
-//!  [--suboptimality W] [--time-limit S] [--semantics standard|m2u|both]`
+//!  [--suboptimality W] [--time-limit S] [--semantics standard|m2u|both] [--solvers focal-cbs,eecbs]`
 //!
 //! One row per instance, semantics and solver (`eecbs`: [`ozomapf_solve::eecbs::solve`];
 //! `focal-cbs`: [`ozomapf_solve::cbs::solve`] with the same w): solved, time, high-level
@@ -23,11 +23,12 @@ fn main() {
 fn run() -> Result<(), String> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let usage = "usage: bench_eecbs MAP SCEN K1,K2,.. [--suboptimality W] [--time-limit S] \
-                 [--semantics standard|m2u|both]";
+                 [--semantics standard|m2u|both] [--solvers focal-cbs,eecbs]";
     let mut positional = Vec::new();
     let mut time_limit = 30.0f64;
     let mut w = 1.2f64;
     let mut semantics = Semantics::ALL.to_vec();
+    let mut solvers = vec!["focal-cbs".to_string(), "eecbs".to_string()];
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -42,6 +43,9 @@ fn run() -> Result<(), String> {
                 Some(s) => semantics = vec![s.parse()?],
                 None => return Err("--semantics needs a value".into()),
             },
+            "--solvers" => {
+                solvers = it.next().ok_or("--solvers needs a list")?.split(',').map(str::to_string).collect();
+            }
             _ => positional.push(a.clone()),
         }
     }
@@ -58,9 +62,12 @@ fn run() -> Result<(), String> {
         let inst = movingai::with_scen(base.clone(), &scen_text, scen, Some(k)).map_err(|e| e.to_string())?;
         for &sem in &semantics {
             let opts = SolveOptions { semantics: sem, time_limit: Some(Duration::from_secs_f64(time_limit)), seed: 0 };
-            for (name, out) in
-                [("focal-cbs", cbs::solve(&inst, &opts, &config)), ("eecbs", eecbs::solve(&inst, &opts, &config))]
-            {
+            for name in &solvers {
+                let out = match name.as_str() {
+                    "focal-cbs" => cbs::solve(&inst, &opts, &config),
+                    "eecbs" => eecbs::solve(&inst, &opts, &config),
+                    other => return Err(format!("unknown solver '{other}'")),
+                };
                 let (solved, cost, stats) = match &out {
                     SolveOutcome::Solved { plan, cost, stats } => {
                         let v = validate(&inst, plan, sem).map_err(|v| format!("{name}: invalid plan: {v}"))?;

@@ -19,7 +19,8 @@
 //! g-values, fixed per state, and a merged state keeps its earliest time), so `f_min` is a lower
 //! bound on the cost of every path satisfying the constraints. When the goal is taken from
 //! FOCAL, its cost t = f <= w * f_min: the path costs at most w times the lower bound returned
-//! with it, `f_min` at that moment.
+//! with it, `f_min` at that moment (or the caller's known lower bound, if larger: then FOCAL admits
+//! f <= w times that bound from the start).
 
 use crate::avoidance::AvoidanceTable;
 use crate::constraints::ConstraintTable;
@@ -55,6 +56,10 @@ pub struct FocalQuery<'a> {
     pub cat: &'a AvoidanceTable,
     /// The suboptimality bound w >= 1.
     pub w: f64,
+    /// A lower bound on the agent's cost under the constraints already known (0: none): FOCAL
+    /// admits f <= w * max(f_min, known_bound) (EECBS uses f_min alone; a known shortest cost
+    /// gives the search its full slack from the start).
+    pub known_bound: u32,
     pub deadline: Option<Instant>,
 }
 
@@ -151,7 +156,7 @@ impl FocalLowLevel {
 
         let f0 = heur(q.start, 0);
         let mut f_min = f0;
-        let mut threshold = focal_threshold(f_min, q.w);
+        let mut threshold = focal_threshold(f_min.max(q.known_bound), q.w);
         // Buckets f0..=f_max are in use (cleared at the end of the search).
         let mut f_max = f0;
         self.bucket_push(f0, 0);
@@ -168,7 +173,7 @@ impl FocalLowLevel {
             if f_min > f_max {
                 break FocalSearch::NoPath;
             }
-            let new_threshold = focal_threshold(f_min, q.w);
+            let new_threshold = focal_threshold(f_min.max(q.known_bound), q.w);
             if new_threshold > threshold {
                 for f in threshold + 1..=new_threshold.min(f_max) {
                     for &idx in &self.buckets[f as usize] {
@@ -192,7 +197,8 @@ impl FocalLowLevel {
             self.nodes[item.idx as usize].open = false;
             self.live[node.f as usize] -= 1;
             if node.v == q.goal && node.t >= goal_free && !node.held {
-                break FocalSearch::Found { path: self.path_to(item.idx), lower_bound: f_min };
+                let lower_bound = f_min.max(q.known_bound);
+                break FocalSearch::Found { path: self.path_to(item.idx), lower_bound };
             }
             self.expanded += 1;
             since_check += 1;

@@ -115,11 +115,27 @@ fn focal_low_level_bound_against_optimal() {
             cat.add_path(&p);
         }
         let w = WEIGHTS[case % 3];
-        let q = FocalQuery { start, goal, h: heur.table(0), constraints: &table, cat: &cat, w, deadline: None };
         let oq = Query { start, goal, h: heur.table(0), constraints: &table, cat: Some(&cat), deadline: None };
-        match (focal.search(&graph, &q), optimal.search(&graph, &oq)) {
+        let best = optimal.search(&graph, &oq);
+        // Half the searches are told the shortest cost (as EECBS does), half find their own bound.
+        let known_bound = match &best {
+            Search::Found(p) if case % 4 < 2 => p.len() as u32 - 1,
+            _ => 0,
+        };
+        let q = FocalQuery {
+            start,
+            goal,
+            h: heur.table(0),
+            constraints: &table,
+            cat: &cat,
+            w,
+            deadline: None,
+            known_bound,
+        };
+        match (focal.search(&graph, &q), best) {
             (FocalSearch::Found { path, lower_bound }, Search::Found(best)) => {
                 let (cost, best_cost) = (path.len() as u32 - 1, best.len() as u32 - 1);
+                assert!(known_bound == 0 || lower_bound == best_cost, "told {known_bound}, returned {lower_bound}");
                 assert!(
                     lower_bound <= best_cost && best_cost <= cost,
                     "lb {lower_bound}, best {best_cost}, cost {cost}"

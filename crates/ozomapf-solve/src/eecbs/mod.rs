@@ -4,25 +4,33 @@
 //! - Low level: a focal search per agent ([`crate::focal_low_level`]) that returns a path costing
 //!   at most w times its lower bound, preferring few conflicts with the other agents' paths (the
 //!   conflict-avoidance table, which knows both semantics).
+//! - Lower bounds: before each focal search the optimal low level ([`crate::low_level`], without
+//!   the conflict-avoidance table) finds the agent's shortest cost under its constraints; the
+//!   focal search is given it as its known bound, so it admits paths up to w times the shortest
+//!   cost from the start, and the agent's lower bound is that exact shortest cost. (The paper
+//!   uses the focal search's f_min, which is at most it: the extra A* is cheap next to the focal
+//!   search, raises LB, and makes the MDDs below exact for every path.)
 //! - High level: explicit estimation search ([`lists`]) over the constraint tree. A node has the
-//!   sum of costs of its paths, cost(N); a lower bound LB(N), the sum over agents of the largest
-//!   lower bound any low-level search returned for the agent on the way from the root (each a
-//!   bound under a subset of the node's constraints, so under its own ones); the number of
-//!   conflicts d(N); and the estimate f^(N) = cost(N) + d(N) * c, where c, the cost of resolving
-//!   one conflict, is learnt online (Thayer, Dionne and Ruml 2011, "Learning Inadmissible
-//!   Heuristics During Search", ICAPS): at every expansion the one-step errors of the best child
-//!   (cost(child) - cost(N) and d(child) - (d(N) - 1)) are averaged over the search, and
-//!   c = mean cost error / (1 - mean distance error).
+//!   sum of costs of its paths, cost(N); a lower bound LB(N): the sum of its agents' shortest
+//!   costs plus the CG heuristic (Felner et al. 2018, ICAPS: a minimum vertex cover of the
+//!   cardinal conflicts' graph), at least its parent's LB (path-max), the heuristic computed when
+//!   the node is first selected (re-queued if it raises LB); the number of conflicts d(N); and the
+//!   estimate f^(N) = cost(N) + d(N) * c, where c, the cost of resolving one conflict, is learnt
+//!   online (Thayer, Dionne and Ruml 2011, "Learning Inadmissible Heuristics During Search",
+//!   ICAPS): at every expansion the one-step errors of the best child (cost(child) - cost(N) and
+//!   d(child) - (d(N) - 1)) are averaged over the search, and c = mean cost error / (1 - mean
+//!   distance error).
 //! - Conflicts are split as in CBS ([`crate::conflicts`], with target reasoning), choosing a
 //!   cardinal conflict first, then a semi-cardinal one, then the earliest (ICBS, Boyarski et al.
-//!   2015, IJCAI). A conflict is classified with the MDD (ICBS's test) only for paths known to be
-//!   shortest (cost equal to their lower bound); other paths count as not raising their cost.
+//!   2015, IJCAI), classified with the MDD at the agent's shortest cost under its constraints.
 //! - Bypass (Boyarski et al. 2015, as in EECBS): a child that costs no more than its node and has
 //!   fewer conflicts gives the node its path instead of being added.
 //!
 //! Bound: every split is sound (a valid plan of a node's subtree is in one child's subtree), so
-//! the least LB over the unexpanded nodes, `LB_min`, is a lower bound on the optimal cost; the
-//! reported lower bound is the largest `LB_min` seen. Every agent's path costs at most w times its
+//! the least LB over the unexpanded nodes, `LB_min`, is a lower bound on the optimal cost (CG is
+//! admissible: each split is a disjunction every valid plan satisfies, so in every plan below the
+//! node one agent of each cardinal conflict costs more than its shortest cost); the reported
+//! lower bound is the largest `LB_min` seen. Every agent's path costs at most w times its
 //! lower bound (the low level's guarantee; bypass only ever lowers a node's cost), so
 //! cost(N) <= w * LB(N) for every node. A node is taken from FOCAL or OPEN only when its cost is
 //! within w * `LB_min`, and one from CLEANUP has LB(N) = `LB_min`; so the first conflict-free
@@ -37,8 +45,10 @@ use crate::constraints::{Constraint, ConstraintTable};
 use crate::focal_low_level::{FocalLowLevel, FocalQuery, FocalSearch};
 use crate::graph::Graph;
 use crate::heuristics::Heuristics;
+use crate::low_level::{LowLevel, Query, Search};
 use crate::mdd::Mdd;
 use crate::outcome::{NoPlanReason, SolveOptions, SolveOutcome, SolveStats};
+use crate::vertex_cover::min_vertex_cover;
 use lists::{within, EesEntry, EesLists};
 use ozomapf_core::{AgentPath, Instance, Plan, Semantics, SolverInfo, VertexId};
 use std::rc::Rc;
@@ -54,6 +64,9 @@ const ROOT: u32 = u32::MAX;
 /// resolving a conflict does not, on average, remove one, the estimate saturates instead of
 /// growing without bound.
 const MIN_DISTANCE_DENOMINATOR: f64 = 0.05;
+
+/// Search-node budget of one minimum-vertex-cover computation.
+const MVC_BUDGET: u64 = 10_000;
 
 /// A path a node plans for one agent, with its lower bound and its MDD once built.
 struct Replanned {
@@ -72,9 +85,52 @@ struct CtNode {
     /// The paths this node replans (all of them at the root).
     paths: Vec<Replanned>,
     cost: u64,
+    /// The sum of the agents' lower bounds.
+    sum_lb: u64,
+    /// The node's lower bound: `sum_lb` plus the CG heuristic once computed, at least its
+    /// parent's.
     lb: u64,
+    /// True once the CG heuristic has been computed.
+    h_done: bool,
     /// The conflicts between the node's paths, earliest first (emptied on expansion).
     conflicts: Vec<Conflict>,
+}
+
+/// How much a conflict's split is known to raise the children's costs (Boyarski et al. 2015).
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+enum Cardinality {
+    /// Both children's agents get a higher shortest cost.
+    Cardinal,
+    /// One of them does.
+    SemiCardinal,
+    /// Neither does.
+    NonCardinal,
+}
+
+/// CG (Felner et al. 2018, "Adding Heuristics to Conflict-Based Search for Multi-Agent Path
+/// Finding", ICAPS) over the lower bounds: in every plan below the node, one agent of each
+/// cardinal conflict costs more than its shortest cost under the node's constraints (its lower
+/// bound), so the plan's cost is at least the sum of the lower bounds plus the size of a minimum vertex
+/// cover of the cardinal conflicts' graph (computed over the agents in it; a lower bound on it
+/// when the search budget runs out).
+fn cg(conflicts: &[Conflict], classes: &[Cardinality]) -> u64 {
+    let mut edges: Vec<(usize, usize)> = conflicts
+        .iter()
+        .zip(classes)
+        .filter(|(_, k)| **k == Cardinality::Cardinal)
+        .map(|(c, _)| (c.a.min(c.b), c.a.max(c.b)))
+        .collect();
+    if edges.is_empty() {
+        return 0;
+    }
+    let mut agents: Vec<usize> = edges.iter().flat_map(|&(a, b)| [a, b]).collect();
+    agents.sort_unstable();
+    agents.dedup();
+    let index = |a: usize| agents.binary_search(&a).unwrap_or(0);
+    for e in &mut edges {
+        *e = (index(e.0), index(e.1));
+    }
+    min_vertex_cover(agents.len(), &edges, MVC_BUDGET)
 }
 
 /// Where an agent's path lives: (node, index into its `paths`).
@@ -107,6 +163,8 @@ struct Eecbs<'a> {
     w: f64,
     targets: bool,
     low: FocalLowLevel,
+    /// The optimal low level, for each replanned agent's exact shortest cost (its lower bound).
+    optimal: LowLevel,
     finder: ConflictFinder,
     table: ConstraintTable,
     cat: AvoidanceTable,
@@ -163,6 +221,7 @@ pub fn solve(instance: &Instance, opts: &SolveOptions, config: &CbsConfig) -> So
         w: config.suboptimality.max(1.0),
         targets: config.targets,
         low: FocalLowLevel::new(),
+        optimal: LowLevel::new(),
         finder: ConflictFinder::new(n),
         table: ConstraintTable::default(),
         cat: AvoidanceTable::default(),
@@ -178,7 +237,7 @@ pub fn solve(instance: &Instance, opts: &SolveOptions, config: &CbsConfig) -> So
     };
     let ended = ee.run();
     let mut stats = ee.stats.clone();
-    stats.low_level_expanded = ee.low.expanded;
+    stats.low_level_expanded = ee.low.expanded + ee.optimal.expanded;
     stats.low_level_calls = ee.low.calls;
     stats.time_s = started.elapsed().as_secs_f64();
     match ended {
@@ -256,7 +315,21 @@ impl Eecbs<'_> {
 
     /// A path for agent `i` under `self.table` within w of its shortest, avoiding `self.cat`.
     fn plan_agent(&mut self, i: usize) -> FocalSearch {
+        let q = Query {
+            start: self.starts[i],
+            goal: self.goals[i],
+            h: self.heur.table(i),
+            constraints: &self.table,
+            cat: None,
+            deadline: self.deadline,
+        };
+        let known_bound = match self.optimal.search(&self.graph, &q) {
+            Search::Found(p) => p.len() as u32 - 1,
+            Search::NoPath => return FocalSearch::NoPath,
+            Search::Timeout => return FocalSearch::Timeout,
+        };
         let q = FocalQuery {
+            known_bound,
             start: self.starts[i],
             goal: self.goals[i],
             h: self.heur.table(i),
@@ -309,7 +382,16 @@ impl Eecbs<'_> {
         let conflicts = self.finder.find(&paths, self.semantics, usize::MAX);
         let lb = root.iter().map(|r| r.lb as u64).sum::<u64>();
         self.bytes += conflict_bytes(&conflicts) + root.iter().map(|r| 4 * r.path.len() as u64 + 48).sum::<u64>();
-        self.tree.push(CtNode { parent: ROOT, constraint: None, paths: root, cost, lb, conflicts });
+        self.tree.push(CtNode {
+            parent: ROOT,
+            constraint: None,
+            paths: root,
+            cost,
+            sum_lb: lb,
+            lb,
+            h_done: false,
+            conflicts,
+        });
         self.stats.lower_bound = self.stats.lower_bound.max(lb);
         self.stats.generated = 1;
         self.queue(0);
@@ -329,7 +411,26 @@ impl Eecbs<'_> {
             }
             let conflicts = std::mem::take(&mut self.tree[id as usize].conflicts);
             self.bytes = self.bytes.saturating_sub(conflict_bytes(&conflicts));
-            let conflict = self.choose_conflict(&locs, &paths, &conflicts);
+            let classes: Vec<Cardinality> = conflicts.iter().map(|c| self.cardinality(&locs, &paths, c)).collect();
+            if !self.tree[id as usize].h_done {
+                self.tree[id as usize].h_done = true;
+                let node = &self.tree[id as usize];
+                let lb = node.lb.max(node.sum_lb + cg(&conflicts, &classes));
+                if lb > node.lb {
+                    // Re-queue with the better bound (the heuristic is evaluated lazily).
+                    self.tree[id as usize].lb = lb;
+                    self.bytes += conflict_bytes(&conflicts);
+                    self.tree[id as usize].conflicts = conflicts;
+                    self.queue(id);
+                    continue;
+                }
+            }
+            let pick = classes
+                .iter()
+                .position(|k| *k == Cardinality::Cardinal)
+                .or_else(|| classes.iter().position(|k| *k == Cardinality::SemiCardinal))
+                .unwrap_or(0);
+            let conflict = conflicts[pick];
             self.stats.expanded += 1;
             let node_cost = self.tree[id as usize].cost;
             let mut children: Vec<Child> = Vec::with_capacity(2);
@@ -383,11 +484,11 @@ impl Eecbs<'_> {
                 self.distance_error += best.conflicts.len() as f64 - (conflicts.len() as f64 - 1.0);
                 self.errors += 1;
             }
-            let node_lb = self.tree[id as usize].lb;
+            let (node_lb, node_sum_lb) = (self.tree[id as usize].lb, self.tree[id as usize].sum_lb);
             for c in children {
                 let (n, s) = locs[c.agent];
                 let old_lb = self.tree[n as usize].paths[s].lb;
-                let lb = node_lb - old_lb as u64 + c.lb as u64;
+                let sum_lb = node_sum_lb - old_lb as u64 + c.lb as u64;
                 let child = self.tree.len() as u32;
                 self.bytes += (std::mem::size_of::<CtNode>() + std::mem::size_of::<Replanned>() + 4 * c.path.len() + 40)
                     as u64
@@ -397,7 +498,10 @@ impl Eecbs<'_> {
                     constraint: Some((c.agent, c.constraint)),
                     paths: vec![Replanned { agent: c.agent, path: c.path, lb: c.lb, mdd: None }],
                     cost: c.cost,
-                    lb,
+                    sum_lb,
+                    // Path-max: the child's subtree lies inside the node's.
+                    lb: sum_lb.max(node_lb),
+                    h_done: false,
                     conflicts: c.conflicts,
                 });
                 self.queue(child);
@@ -407,30 +511,19 @@ impl Eecbs<'_> {
         Ended::Exhausted { agent: last_agent }
     }
 
-    /// The conflict to split on: the earliest cardinal one, else the earliest semi-cardinal one,
-    /// else the earliest.
-    fn choose_conflict(&mut self, locs: &[PathLoc], paths: &[Path], conflicts: &[Conflict]) -> Conflict {
-        let mut semi = None;
-        for c in conflicts {
-            let [(a, ca), (b, cb)] = self.split_of(paths, c);
-            match (self.raises_cost(locs[a], ca), self.raises_cost(locs[b], cb)) {
-                (true, true) => return *c,
-                (true, false) | (false, true) if semi.is_none() => semi = Some(*c),
-                _ => {}
-            }
+    fn cardinality(&mut self, locs: &[PathLoc], paths: &[Path], c: &Conflict) -> Cardinality {
+        let [(a, ca), (b, cb)] = self.split_of(paths, c);
+        match (self.raises_cost(locs[a], ca), self.raises_cost(locs[b], cb)) {
+            (true, true) => Cardinality::Cardinal,
+            (false, false) => Cardinality::NonCardinal,
+            _ => Cardinality::SemiCardinal,
         }
-        semi.unwrap_or(conflicts[0])
     }
 
-    /// True when adding `c` to the agent's constraints is known to raise its cost: its path at
-    /// `loc` is a shortest one (its cost is its lower bound) and its MDD has width one at the
-    /// constrained vertex (or edge). False when unknown.
+    /// True when adding `c` to the agent's constraints raises its shortest cost: when the MDD at
+    /// its shortest cost (the lower bound of the path at `loc`) has width one at the constrained
+    /// vertex (or edge).
     fn raises_cost(&mut self, loc: PathLoc, c: Constraint) -> bool {
-        let (node, slot) = loc;
-        let r = &self.tree[node as usize].paths[slot];
-        if cost_of(&r.path) != r.lb as u64 {
-            return false;
-        }
         let mdd = self.mdd(loc);
         match c {
             Constraint::Vertex { v, t } => mdd.singleton(t) == Some(v),
@@ -441,15 +534,16 @@ impl Eecbs<'_> {
         }
     }
 
-    /// The MDD of the (shortest) path at `loc`, built on first use under the constraints of the
-    /// node holding it.
+    /// The MDD at the shortest cost of the agent of the path at `loc`, built on first use under
+    /// the constraints of the node holding it (a constraint on an agent always comes with a new
+    /// path, so these are the agent's constraints wherever the path is used).
     fn mdd(&mut self, loc: PathLoc) -> Rc<Mdd> {
         let (node, slot) = loc;
         if let Some(m) = &self.tree[node as usize].paths[slot].mdd {
             return m.clone();
         }
         let agent = self.tree[node as usize].paths[slot].agent;
-        let cost = cost_of(&self.tree[node as usize].paths[slot].path) as u32;
+        let cost = self.tree[node as usize].paths[slot].lb;
         self.load_constraints(node, agent);
         let mdd = Rc::new(Mdd::build(
             &self.graph,

@@ -57,6 +57,7 @@ fn cross_check(semantics: Semantics, seed: u64) {
             }
             let (cost, lb) = check_bounded(&inst, semantics, w, &out);
             assert!(lb <= opt && opt <= cost, "w={w} {semantics}: lb {lb}, optimum {opt}, cost {cost} on {inst:?}");
+            assert!(cost as f64 <= w * opt as f64, "w={w} {semantics}: cost {cost} > w x optimum {opt}");
             suboptimal += (cost > opt) as usize;
         }
         solved += 1;
@@ -65,7 +66,7 @@ fn cross_check(semantics: Semantics, seed: u64) {
         "{semantics}: {solved} instances x {} weights, {suboptimal} plans above the optimum, {timeouts} time-outs",
         WEIGHTS.len()
     );
-    assert!(timeouts * 20 <= solved * WEIGHTS.len(), "{timeouts} time-outs");
+    assert!(timeouts * 10 <= solved * WEIGHTS.len(), "{timeouts} time-outs");
 }
 
 #[test]

@@ -854,21 +854,10 @@ impl<'s, 'a> Cbs<'s, 'a> {
         mdd
     }
 
-    /// True when adding `c` to the agent's constraints raises its cost: when the MDD of its path
-    /// (at `loc`) has width one at the constrained vertex (or edge).
+    /// True when adding `c` to the agent's constraints raises its cost (see
+    /// [`Mdd::raised_by`]; the MDD is that of its path at `loc`).
     fn raises_cost(&mut self, loc: PathLoc, c: Constraint) -> bool {
-        let mdd = self.mdd(loc);
-        match c {
-            Constraint::Vertex { v, t } => mdd.singleton(t) == Some(v),
-            Constraint::Edge { from, to, t } => mdd.singleton(t - 1) == Some(from) && mdd.singleton(t) == Some(to),
-            // The MDD's cost is the agent's optimal cost: it must rise when it is at most t.
-            Constraint::FinishAfter { t } => (mdd.len() as u32) <= t + 1,
-            // Every optimal path visits v at some time >= t (the MDD rests at the agent's goal
-            // after its last level, so the levels up to the last one are enough).
-            Constraint::VertexFrom { v, t } => (t as usize..mdd.len()).any(|s| mdd.singleton(s as u32) == Some(v)),
-            Constraint::Range { v, t0, t1 } => (t0..=t1).any(|s| mdd.singleton(s) == Some(v)),
-            Constraint::Barrier { .. } => c.barrier_cells().any(|(v, t)| mdd.singleton(t) == Some(v)),
-        }
+        self.mdd(loc).raised_by(&c)
     }
 
     /// The conflicts between `paths`, earliest first: the semantics' ones, or with K-robustness the

@@ -21,7 +21,7 @@
 //! levels), each level's vertices, in two flat arrays. The levels are built in scratch space
 //! reused between builds ([`MddScratch`]).
 
-use crate::constraints::ConstraintTable;
+use crate::constraints::{Constraint, ConstraintTable};
 use crate::state_graph::{StateGraph, StateId};
 use ozomapf_core::VertexId;
 
@@ -198,6 +198,24 @@ impl Mdd {
     /// with [`MddScratch::keeping_levels`]).
     pub fn contains(&self, t: u32, v: VertexId) -> bool {
         self.level(t).binary_search(&v).is_ok()
+    }
+
+    /// True when adding `c` to the agent's constraints raises its cost (this MDD being that of
+    /// its optimal cost under its constraints): when every optimal path violates `c`, i.e. the
+    /// MDD is a singleton at the constrained vertex (or the two ends of the constrained edge) at
+    /// the constrained time, or at one of the constrained (vertex, time) pairs.
+    pub fn raised_by(&self, c: &Constraint) -> bool {
+        match *c {
+            Constraint::Vertex { v, t } => self.singleton(t) == Some(v),
+            Constraint::Edge { from, to, t } => self.singleton(t - 1) == Some(from) && self.singleton(t) == Some(to),
+            // The MDD's cost is the agent's optimal cost: it must rise when it is at most t.
+            Constraint::FinishAfter { t } => (self.len() as u32) <= t + 1,
+            // Every optimal path visits v at some time >= t (the MDD rests at the agent's goal
+            // after its last level, so the levels up to the last one are enough).
+            Constraint::VertexFrom { v, t } => (t as usize..self.len()).any(|s| self.singleton(s as u32) == Some(v)),
+            Constraint::Range { v, t0, t1 } => (t0..=t1).any(|s| self.singleton(s) == Some(v)),
+            Constraint::Barrier { .. } => c.barrier_cells().any(|(v, t)| self.singleton(t) == Some(v)),
+        }
     }
 
     /// An estimate of the heap memory the MDD holds, bytes.

@@ -31,9 +31,9 @@
 //! popped is optimal, and the f of the node popped last is a lower bound on the optimal cost.
 
 use crate::avoidance::AvoidanceTable;
-use crate::conflicts::{Conflict, ConflictFinder, ConflictKind};
+use crate::conflicts::{Conflict, ConflictFinder};
 use crate::constraints::{Constraint, ConstraintTable};
-use crate::corridor::{self, ArrivalScratch, CorridorCache};
+use crate::corridor::{ArrivalScratch, CorridorCache};
 use crate::graph::Graph;
 use crate::hashing::FxHashMap;
 use crate::heuristics::Heuristics;
@@ -41,12 +41,13 @@ use crate::low_level::{LowLevel, Query, Search};
 use crate::mdd::Mdd;
 use crate::open::{Open, OpenEntry};
 use crate::outcome::{NoPlanReason, SolveOptions, SolveOutcome, SolveStats};
-use crate::rectangle;
 use crate::vertex_cover::{min_vertex_cover, min_weighted_vertex_cover};
 use ozomapf_core::{AgentPath, Instance, Plan, Semantics, SolverInfo, VertexId};
 use std::cell::RefCell;
 use std::rc::Rc;
 use std::time::Instant;
+
+mod symmetry;
 
 type Path = Rc<[VertexId]>;
 
@@ -820,64 +821,15 @@ impl<'s, 'a> Cbs<'s, 'a> {
         }
     }
 
-    /// The split CBS uses for `c` and its cardinality: the plain (or target) split, or a rectangle
-    /// split (see [`crate::rectangle`]) when that one is at least as cardinal.
+    /// The split CBS uses for `c` and its cardinality: the plain (or target) split, or a corridor
+    /// or rectangle split when one applies and is at least as cardinal (see [`symmetry`]).
     fn classify(&mut self, locs: &[PathLoc], paths: &[Path], c: &Conflict) -> Classified {
         let split = self.split_of(paths, c);
         let class = self.cardinality(locs, split);
         let kind = if split == c.split() { SplitKind::Plain } else { SplitKind::Target };
-        // A corridor split replaces even a cardinal plain one: each child then costs more by the
-        // whole wait for the other agent instead of by one step.
-        if self.corridors && kind == SplitKind::Plain {
-            let (pa, pb) = (&paths[c.a][..], &paths[c.b][..]);
-            let sh = self.sh;
-            // Cached per path (its location fixes its agent's constraints) and vertex.
-            let earliest = |i: usize, e: VertexId, limit: u32| {
-                let agent = [c.a, c.b][i];
-                if let Some(&t) = self.arrival_cache.get(&(locs[agent], e)) {
-                    return t;
-                }
-                self.load_constraints(locs[agent].0, agent);
-                let start = sh.starts[self.agents[agent]];
-                let t = corridor::earliest_arrival(&sh.graph, &self.table, start, e, limit, &mut self.arrival);
-                self.arrival_cache.insert((locs[agent], e), t);
-                self.bytes += 32;
-                t
-            };
-            let found = corridor::find(&sh.graph, &mut sh.corridors.borrow_mut(), c, pa, pb, earliest);
-            if let Some(split) = found {
-                let [(a, Constraint::Range { v: va, t1: ra, .. }), (b, Constraint::Range { v: vb, t1: rb, .. })] =
-                    split
-                else {
-                    unreachable!("corridor splits are range constraints")
-                };
-                let (ma, mb) = (self.mdd(locs[a]), self.mdd(locs[b]));
-                let g = &self.sh.graph;
-                let cclass = match (corridor::range_raises(g, &ma, va, ra), corridor::range_raises(g, &mb, vb, rb)) {
-                    (true, true) => Cardinality::Cardinal,
-                    (false, false) => Cardinality::NonCardinal,
-                    _ => Cardinality::SemiCardinal,
-                };
-                if cclass.rank() >= class.rank() {
-                    return Classified { class: cclass, kind: SplitKind::Corridor, split };
-                }
-            }
-        }
-        if self.rectangles && kind == SplitKind::Plain && class != Cardinality::Cardinal {
-            if let ConflictKind::Vertex { v } = c.kind {
-                let (ma, mb) = (self.mdd(locs[c.a]), self.mdd(locs[c.b]));
-                let side = |agent: usize, mdd| rectangle::Side { agent, path: &paths[agent][..], mdd };
-                let width = self.sh.instance.grid.width();
-                if let Some(r) = rectangle::find(width, v, c.t, &side(c.a, &ma), &side(c.b, &mb)) {
-                    let rclass = match r.raises {
-                        [true, true] => Cardinality::Cardinal,
-                        [false, false] => Cardinality::NonCardinal,
-                        _ => Cardinality::SemiCardinal,
-                    };
-                    if rclass.rank() >= class.rank() {
-                        return Classified { class: rclass, kind: SplitKind::Rectangle, split: r.split };
-                    }
-                }
+        if kind == SplitKind::Plain {
+            if let Some(better) = self.symmetry_split(locs, paths, c, class) {
+                return better;
             }
         }
         Classified { class, kind, split }

@@ -1,0 +1,80 @@
+//! The symmetry-reasoning hook of the high level: corridor reasoning ([`crate::corridor`]) and
+//! rectangle reasoning ([`crate::rectangle`]) offered as replacements for a plain split, with
+//! their cardinality, in the order of CBSH2-RTC (Li, Harabor, Stuckey and Koenig 2021,
+//! "Pairwise symmetry reasoning for multi-agent path finding search", AIJ 301): a corridor
+//! split first, then a rectangle one.
+
+use super::{Cardinality, Cbs, Classified, Path, PathLoc, SplitKind};
+use crate::conflicts::{Conflict, ConflictKind};
+use crate::constraints::Constraint;
+use crate::{corridor, rectangle};
+use ozomapf_core::VertexId;
+
+/// The cardinality of a split from whether each child raises its agent's cost.
+fn class_of(raises: [bool; 2]) -> Cardinality {
+    match raises {
+        [true, true] => Cardinality::Cardinal,
+        [false, false] => Cardinality::NonCardinal,
+        _ => Cardinality::SemiCardinal,
+    }
+}
+
+impl Cbs<'_, '_> {
+    /// A corridor or rectangle split of the plain conflict `c` (of cardinality `class`) that is
+    /// at least as cardinal, if one applies.
+    pub(super) fn symmetry_split(
+        &mut self,
+        locs: &[PathLoc],
+        paths: &[Path],
+        c: &Conflict,
+        class: Cardinality,
+    ) -> Option<Classified> {
+        // A corridor split replaces even a cardinal plain one: each child then costs more by the
+        // whole wait for the other agent instead of by one step.
+        if self.corridors {
+            let (pa, pb) = (&paths[c.a][..], &paths[c.b][..]);
+            let sh = self.sh;
+            // Cached per path (its location fixes its agent's constraints) and vertex.
+            let earliest = |i: usize, e: VertexId, limit: u32| {
+                let agent = [c.a, c.b][i];
+                if let Some(&t) = self.arrival_cache.get(&(locs[agent], e)) {
+                    return t;
+                }
+                self.load_constraints(locs[agent].0, agent);
+                let start = sh.starts[self.agents[agent]];
+                let t = corridor::earliest_arrival(&sh.graph, &self.table, start, e, limit, &mut self.arrival);
+                self.arrival_cache.insert((locs[agent], e), t);
+                self.bytes += 32;
+                t
+            };
+            let found = corridor::find(&sh.graph, &mut sh.corridors.borrow_mut(), c, pa, pb, earliest);
+            if let Some(split) = found {
+                let [(a, Constraint::Range { v: va, t1: ra, .. }), (b, Constraint::Range { v: vb, t1: rb, .. })] =
+                    split
+                else {
+                    unreachable!("corridor splits are range constraints")
+                };
+                let (ma, mb) = (self.mdd(locs[a]), self.mdd(locs[b]));
+                let g = &self.sh.graph;
+                let cclass = class_of([corridor::range_raises(g, &ma, va, ra), corridor::range_raises(g, &mb, vb, rb)]);
+                if cclass.rank() >= class.rank() {
+                    return Some(Classified { class: cclass, kind: SplitKind::Corridor, split });
+                }
+            }
+        }
+        if self.rectangles && class != Cardinality::Cardinal {
+            if let ConflictKind::Vertex { v } = c.kind {
+                let (ma, mb) = (self.mdd(locs[c.a]), self.mdd(locs[c.b]));
+                let side = |agent: usize, mdd| rectangle::Side { agent, path: &paths[agent][..], mdd };
+                let width = self.sh.instance.grid.width();
+                if let Some(r) = rectangle::find(width, v, c.t, &side(c.a, &ma), &side(c.b, &mb)) {
+                    let rclass = class_of(r.raises);
+                    if rclass.rank() >= class.rank() {
+                        return Some(Classified { class: rclass, kind: SplitKind::Rectangle, split: r.split });
+                    }
+                }
+            }
+        }
+        None
+    }
+}

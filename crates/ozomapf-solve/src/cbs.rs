@@ -315,6 +315,13 @@ pub fn solve(instance: &Instance, opts: &SolveOptions, config: &CbsConfig) -> So
             if config.suboptimality <= 1.0 {
                 stats.lower_bound = cost;
             }
+            let paths = if config.k_robust == 0 {
+                let mut owned: Vec<Vec<VertexId>> = paths.iter().map(|p| p.to_vec()).collect();
+                crate::smoothing::smooth(&mut owned, sh.semantics, &ConflictFinder::default());
+                owned.into_iter().map(Path::from).collect()
+            } else {
+                paths
+            };
             let plan = make_plan(&sh, &paths, config, opts.seed, &stats);
             SolveOutcome::Solved { plan, cost, stats }
         }

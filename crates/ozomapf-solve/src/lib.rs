@@ -11,7 +11,7 @@
 //! Files, one concept each: [`constraints`] (constraints and the per-agent table),
 //! [`conflicts`] (detection and sound splits), [`rectangle`] and [`corridor`] (symmetry reasoning), [`low_level`] (space-time A*), [`heuristics`]
 //! (BFS distances), [`avoidance`] (conflict-avoidance table), [`mdd`] (MDDs for ICBS),
-//! [`vertex_cover`] (CG/WDG covers), [`cbs`] (the high level), [`brute_force`] (the reference).
+//! [`vertex_cover`] (CG/WDG covers), [`smoothing`] (plan smoothing), [`cbs`] (the high level), [`brute_force`] (the reference).
 
 pub mod avoidance;
 pub mod brute_force;
@@ -28,6 +28,7 @@ mod open;
 pub mod outcome;
 pub mod rectangle;
 pub mod rotation;
+pub mod smoothing;
 pub mod vertex_cover;
 
 pub use cbs::{CbsConfig, Heuristic, Objective};

@@ -44,9 +44,9 @@
 //! `Shared::states.is_grid()`.
 
 use crate::avoidance::AvoidanceTable;
-use crate::conflicts::{Conflict, ConflictFinder, ConflictKind};
+use crate::conflicts::{Conflict, ConflictFinder};
 use crate::constraints::{Constraint, ConstraintTable};
-use crate::corridor::{self, ArrivalScratch, CorridorCache};
+use crate::corridor::{ArrivalScratch, CorridorCache};
 use crate::graph::Graph;
 use crate::hashing::FxHashMap;
 use crate::heuristics::Heuristics;
@@ -54,13 +54,14 @@ use crate::low_level::{LowLevel, Query, Search};
 use crate::mdd::{Mdd, MddScratch};
 use crate::open::{Open, OpenEntry};
 use crate::outcome::{NoPlanReason, SolveOptions, SolveOutcome, SolveStats};
-use crate::rectangle;
 use crate::state_graph::{StateGraph, StateId};
 use crate::vertex_cover::{min_vertex_cover, min_weighted_vertex_cover};
 use ozomapf_core::{AgentPath, Instance, Plan, Semantics, SolverInfo, VertexId};
 use std::cell::RefCell;
 use std::rc::Rc;
 use std::time::Instant;
+
+mod symmetry;
 
 type Path = Rc<[VertexId]>;
 
@@ -311,6 +312,8 @@ pub fn solve(instance: &Instance, opts: &SolveOptions, config: &CbsConfig) -> So
     let motion = Motion { states: StateGraph::grid(grid), starts };
     match search_motion(instance, opts, config, started, motion) {
         Searched::Solved { states, cost, stats } => {
+            // Smoothing checks the semantics' conflicts only: not for K-robust plans.
+            let states = if config.k_robust == 0 { smoothed(states, opts.semantics) } else { states };
             let plan = make_plan(instance, opts.semantics, &states, config, opts.seed, &stats);
             SolveOutcome::Solved { plan, cost, stats }
         }
@@ -417,6 +420,15 @@ pub(crate) fn stats_json(s: &SolveStats) -> serde_json::Map<String, serde_json::
     m.insert("rectangle_splits".into(), s.rectangle_splits.into());
     m.insert("corridor_splits".into(), s.corridor_splits.into());
     m
+}
+
+/// `paths` (plain-grid paths of a conflict-free plan) after plan smoothing
+/// ([`crate::smoothing`]: a step off and straight back becomes a wait where that is conflict-free;
+/// every cost stays the same).
+fn smoothed(paths: Vec<Path>, semantics: Semantics) -> Vec<Path> {
+    let mut owned: Vec<Vec<VertexId>> = paths.iter().map(|p| p.to_vec()).collect();
+    crate::smoothing::smooth(&mut owned, semantics, &ConflictFinder::default());
+    owned.into_iter().map(Path::from).collect()
 }
 
 fn make_plan(
@@ -922,8 +934,8 @@ impl<'s, 'a> Cbs<'s, 'a> {
         split
     }
 
-    /// The split CBS uses for `c` and its cardinality: the plain (or target) split, or a rectangle
-    /// split (see [`crate::rectangle`]) when that one is at least as cardinal.
+    /// The split CBS uses for `c` and its cardinality: the plain (or target) split, or a corridor
+    /// or rectangle split when one applies and is at least as cardinal (see [`symmetry`]).
     fn classify(&mut self, locs: &[PathLoc], paths: &[Path], c: &Conflict) -> Classified {
         let split = self.split_of(paths, c);
         let class = self.cardinality(locs, split);
@@ -931,58 +943,9 @@ impl<'s, 'a> Cbs<'s, 'a> {
         // range split; anything else is a target split.
         let plain = split == c.split() || crate::m2u_split::range_split(c) == Some(split);
         let kind = if plain { SplitKind::Plain } else { SplitKind::Target };
-        // A corridor split replaces even a cardinal plain one: each child then costs more by the
-        // whole wait for the other agent instead of by one step.
-        if self.corridors && kind == SplitKind::Plain {
-            let (pa, pb) = (&paths[c.a][..], &paths[c.b][..]);
-            let sh = self.sh;
-            // Cached per path (its location fixes its agent's constraints) and vertex.
-            let earliest = |i: usize, e: VertexId, limit: u32| {
-                let agent = [c.a, c.b][i];
-                if let Some(&t) = self.arrival_cache.get(&(locs[agent], e)) {
-                    return t;
-                }
-                self.load_constraints(locs[agent].0, agent);
-                let start = sh.starts[self.agents[agent]];
-                let t = corridor::earliest_arrival(&sh.graph, &self.table, start, e, limit, &mut self.arrival);
-                self.arrival_cache.insert((locs[agent], e), t);
-                self.bytes += 32;
-                t
-            };
-            let found = corridor::find(&sh.graph, &mut sh.corridors.borrow_mut(), c, pa, pb, earliest);
-            if let Some(split) = found {
-                let [(a, Constraint::Range { v: va, t1: ra, .. }), (b, Constraint::Range { v: vb, t1: rb, .. })] =
-                    split
-                else {
-                    unreachable!("corridor splits are range constraints")
-                };
-                let (ma, mb) = (self.mdd(locs[a]), self.mdd(locs[b]));
-                let g = &self.sh.graph;
-                let cclass = match (corridor::range_raises(g, &ma, va, ra), corridor::range_raises(g, &mb, vb, rb)) {
-                    (true, true) => Cardinality::Cardinal,
-                    (false, false) => Cardinality::NonCardinal,
-                    _ => Cardinality::SemiCardinal,
-                };
-                if cclass.rank() >= class.rank() {
-                    return Classified { class: cclass, kind: SplitKind::Corridor, split };
-                }
-            }
-        }
-        if self.rectangles && kind == SplitKind::Plain && class != Cardinality::Cardinal {
-            if let ConflictKind::Vertex { v } = c.kind {
-                let (ma, mb) = (self.mdd(locs[c.a]), self.mdd(locs[c.b]));
-                let side = |agent: usize, mdd| rectangle::Side { agent, path: &paths[agent][..], mdd };
-                let width = self.sh.instance.grid.width();
-                if let Some(r) = rectangle::find(width, v, c.t, &side(c.a, &ma), &side(c.b, &mb)) {
-                    let rclass = match r.raises {
-                        [true, true] => Cardinality::Cardinal,
-                        [false, false] => Cardinality::NonCardinal,
-                        _ => Cardinality::SemiCardinal,
-                    };
-                    if rclass.rank() >= class.rank() {
-                        return Classified { class: rclass, kind: SplitKind::Rectangle, split: r.split };
-                    }
-                }
+        if kind == SplitKind::Plain {
+            if let Some(better) = self.symmetry_split(locs, paths, c, class) {
+                return better;
             }
         }
         Classified { class, kind, split }

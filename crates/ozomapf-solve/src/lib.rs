@@ -15,8 +15,10 @@
 //! enter-occupied conflict), [`rectangle`] and [`corridor`] (symmetry reasoning), [`state_graph`]
 //! (the motion model: plain grid or (tile, heading) states), [`low_level`] (space-time A* over
 //! states), [`heuristics`] (BFS distances), [`avoidance`] (conflict-avoidance table), [`mdd`]
-//! (MDDs for ICBS), [`vertex_cover`] (CG/WDG covers), [`cbs`] (the high level, one for every
-//! motion model), [`rotation`] (rotation-aware planning with it), [`brute_force`] (the reference).
+//! (MDDs for ICBS), [`vertex_cover`] (CG/WDG covers), [`smoothing`] (plan smoothing), [`cbs`]
+//! (the high level, one for every motion model), [`eecbs`] and [`focal_low_level`] (the
+//! bounded-suboptimal solver), [`rotation`] (rotation-aware planning with the CBS),
+//! [`brute_force`] (the reference).
 
 pub mod avoidance;
 pub mod brute_force;
@@ -36,6 +38,7 @@ mod open;
 pub mod outcome;
 pub mod rectangle;
 pub mod rotation;
+pub mod smoothing;
 pub mod state_graph;
 pub mod vertex_cover;
 

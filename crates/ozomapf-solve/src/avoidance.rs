@@ -7,6 +7,7 @@
 //! one table and swaps in and out only the paths in which consecutive nodes differ.
 
 use ozomapf_core::{Semantics, VertexId};
+use std::rc::Rc;
 
 const NONE: u32 = u32::MAX;
 
@@ -28,6 +29,8 @@ pub struct AvoidanceTable {
     /// One more than the last time step at which the table changes.
     horizon: u32,
     semantics: Semantics,
+    /// Per agent, the path [`AvoidanceTable::hold`] put in the table for it.
+    held: Vec<Option<Rc<[VertexId]>>>,
 }
 
 impl AvoidanceTable {
@@ -43,6 +46,48 @@ impl AvoidanceTable {
         self.lengths.iter_mut().for_each(|c| *c = 0);
         self.horizon = 0;
         self.semantics = semantics;
+        self.held.clear();
+    }
+
+    /// Makes the table hold agent `agent`'s path `path` (in place of the one it held for it).
+    pub fn hold_path(&mut self, agent: usize, path: &Rc<[VertexId]>) {
+        if self.held.len() <= agent {
+            self.held.resize(agent + 1, None);
+        }
+        if let Some(old) = self.held[agent].take() {
+            self.remove_path(&old);
+        }
+        self.add_path(path);
+        self.held[agent] = Some(path.clone());
+    }
+
+    /// Makes the table hold `paths[j]` for every agent `j` but `except`, changing only the
+    /// paths that differ from those it holds (compared by pointer: paths are shared, never
+    /// changed), so that moving between neighbouring constraint-tree nodes costs the paths that
+    /// differ, not the whole table.
+    pub fn hold(&mut self, paths: &[Rc<[VertexId]>], except: usize) {
+        if self.held.len() < paths.len() {
+            self.held.resize(paths.len(), None);
+        }
+        for (j, p) in paths.iter().enumerate() {
+            let want = (j != except).then_some(p);
+            let same = match (&self.held[j], want) {
+                (Some(have), Some(w)) => Rc::ptr_eq(have, w),
+                (None, None) => true,
+                _ => false,
+            };
+            if same {
+                continue;
+            }
+            match want {
+                Some(w) => self.hold_path(j, w),
+                None => {
+                    if let Some(old) = self.held[j].take() {
+                        self.remove_path(&old);
+                    }
+                }
+            }
+        }
     }
 
     /// Adds one other agent's path.

@@ -288,8 +288,6 @@ struct Cbs<'s, 'a> {
     finder: ConflictFinder,
     table: ConstraintTable,
     cat: AvoidanceTable,
-    /// The paths `cat` holds, per local agent.
-    cat_paths: Vec<Option<Path>>,
     mark: MddScratch,
     tree: Vec<CtNode>,
     open: Open,
@@ -508,7 +506,6 @@ impl<'s, 'a> Cbs<'s, 'a> {
             finder: ConflictFinder::new(n),
             table: ConstraintTable::default(),
             cat: AvoidanceTable::default(),
-            cat_paths: Vec::new(),
             mark: MddScratch::new(sh.states.num_states())
                 .keeping_levels(sh.states.is_grid() && config.k_robust == 0 && (config.rectangles || config.corridors)),
             tree: Vec::new(),
@@ -557,7 +554,6 @@ impl<'s, 'a> Cbs<'s, 'a> {
         let k = self.agents.len();
         // Root: shortest paths, each avoiding conflicts with the ones already planned.
         self.cat.reset(self.sh.semantics, self.sh.graph.num_vertices());
-        self.cat_paths.clear();
         let mut root_paths = Vec::with_capacity(k);
         for i in 0..k {
             if self.sh.timed_out() {
@@ -567,8 +563,7 @@ impl<'s, 'a> Cbs<'s, 'a> {
             match self.plan_agent(i) {
                 Search::Found(p) => {
                     let (path, states) = self.project(p);
-                    self.cat.add_path(&path);
-                    self.cat_paths.push(Some(path.clone()));
+                    self.cat.hold_path(i, &path);
                     root_paths.push(Replanned { agent: i, path, states, mdd: None });
                 }
                 Search::Timeout => return Ended::TimeLimit,
@@ -651,7 +646,7 @@ impl<'s, 'a> Cbs<'s, 'a> {
                 last_agent = self.agents[agent];
                 self.load_constraints(id, agent);
                 self.table.add(constraint);
-                self.sync_cat(&paths, agent);
+                self.cat.hold(&paths, agent);
                 let (path, states) = match self.plan_agent(agent) {
                     Search::Found(p) => self.project(p),
                     Search::NoPath => continue,
@@ -879,29 +874,6 @@ impl<'s, 'a> Cbs<'s, 'a> {
             self.finder.find_k_robust(paths, self.k_robust)
         } else {
             self.finder.find(paths, self.sh.semantics, usize::MAX)
-        }
-    }
-
-    /// Makes the conflict-avoidance table hold `paths` except `agent`'s, updating only the paths
-    /// that differ from what it holds (by pointer: paths are shared, never changed).
-    fn sync_cat(&mut self, paths: &[Path], agent: usize) {
-        for (j, p) in paths.iter().enumerate() {
-            let want = (j != agent).then_some(p);
-            let same = match (&self.cat_paths[j], want) {
-                (Some(have), Some(w)) => Rc::ptr_eq(have, w),
-                (None, None) => true,
-                _ => false,
-            };
-            if same {
-                continue;
-            }
-            if let Some(old) = self.cat_paths[j].take() {
-                self.cat.remove_path(&old);
-            }
-            if let Some(w) = want {
-                self.cat.add_path(w);
-                self.cat_paths[j] = Some(w.clone());
-            }
         }
     }
 

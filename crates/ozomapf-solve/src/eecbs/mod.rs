@@ -373,8 +373,9 @@ impl Eecbs<'_> {
             self.load_constraints(ROOT, i);
             match self.plan_agent(i) {
                 FocalSearch::Found { path, lower_bound } => {
-                    self.cat.add_path(&path);
-                    root.push(Replanned { agent: i, path: Path::from(path), lb: lower_bound, mdd: None });
+                    let path = Path::from(path);
+                    self.cat.hold_path(i, &path);
+                    root.push(Replanned { agent: i, path, lb: lower_bound, mdd: None });
                 }
                 FocalSearch::Timeout => return Ended::TimeLimit,
                 FocalSearch::NoPath => return Ended::Exhausted { agent: i },
@@ -444,12 +445,7 @@ impl Eecbs<'_> {
                 last_agent = agent;
                 self.load_constraints(id, agent);
                 self.table.add(constraint);
-                self.cat.reset(self.semantics, self.graph.num_vertices());
-                for (j, p) in paths.iter().enumerate() {
-                    if j != agent {
-                        self.cat.add_path(p);
-                    }
-                }
+                self.cat.hold(&paths, agent);
                 let (path, low_lb) = match self.plan_agent(agent) {
                     FocalSearch::Found { path, lower_bound } => (Path::from(path), lower_bound),
                     FocalSearch::NoPath => continue,

@@ -4,7 +4,7 @@
 # its RSS). Not part of CI. Needs the MovingAI maps (default: ../shared/benchmarks/movingai beside
 # the checkout; or MOVINGAI=DIR) and, for the comparison, `pip install pymapf==0.9.0`.
 #
-#   bench/solvers.sh [OUT_DIR]        # CSVs and logs into OUT_DIR (default bench-results/)
+#   bench/solvers.sh [OUT_DIR]        # CSVs and logs into OUT_DIR (default bench/results/)
 #
 # Runs, in order (about 30 minutes on 2 cores):
 #   1. standard, optimal: every map, agents 10:100:10 (a ladder stops after two failures), with
@@ -16,7 +16,7 @@
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 data="${MOVINGAI:-$here/../shared/benchmarks/movingai}"
-out="${1:-bench-results}"
+out="${1:-bench/results}"
 mkdir -p "$out"
 cd "$data"
 run() {

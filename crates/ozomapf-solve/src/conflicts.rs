@@ -17,7 +17,9 @@
 //!   at t - 1 already (sharing v with b) or have entered a vertex occupied at t - 1. So every
 //!   valid plan satisfies one of the children. (A's constraint is stronger than "a does not
 //!   *enter* v at t", which is what keeps it a plain vertex constraint; it loses no valid plan.)
-//!   This conflict also covers following, swaps and rotations, which m2u forbids.
+//!   This conflict also covers following, swaps and rotations, which m2u forbids. CBS splits
+//!   it more strongly, both agents off v for [t - 1, t] ([`crate::m2u_split`], with its own
+//!   soundness argument); this split is the one [`Conflict::split`] gives.
 //! - **Delay conflict** (K-robust CBS, Atzmon, Stern, Felner, Wagner, Barták and Zhou 2018,
 //!   "Robust Multi-Agent Path Finding", SoCS; the validator's `k_robust` check): `a` at v at
 //!   t0 and `b` at v at t with t - K <= t0 <= t. Children: (a not at v at any time in

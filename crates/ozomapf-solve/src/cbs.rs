@@ -312,7 +312,14 @@ pub fn solve(instance: &Instance, opts: &SolveOptions, config: &CbsConfig) -> So
         Searched::Solved { states, cost, stats } => {
             // Smoothing checks the semantics' conflicts only: not for K-robust plans.
             let states = if config.k_robust == 0 { smoothed(states, opts.semantics) } else { states };
-            let plan = make_plan(instance, opts.semantics, &states, config, opts.seed, &stats);
+            let info = PlanInfo {
+                semantics: opts.semantics,
+                config,
+                solver: if config.suboptimality > 1.0 { "focal-cbs" } else { "cbs" },
+                seed: opts.seed,
+                stats: stats_json(&stats),
+            };
+            let plan = make_plan(instance, &states, |v| v, None, info);
             SolveOutcome::Solved { plan, cost, stats }
         }
         Searched::NoPlan(outcome) => outcome,
@@ -429,13 +436,24 @@ fn smoothed(paths: Vec<Path>, semantics: Semantics) -> Vec<Path> {
     owned.into_iter().map(Path::from).collect()
 }
 
-fn make_plan(
+/// What [`make_plan`] writes into a plan besides its paths.
+pub(crate) struct PlanInfo<'c> {
+    pub semantics: Semantics,
+    pub config: &'c CbsConfig,
+    pub solver: &'static str,
+    pub seed: u64,
+    pub stats: serde_json::Map<String, serde_json::Value>,
+}
+
+/// The plan of `paths` (states of a motion model; `vertex_of` projects a state onto its tile),
+/// with `headings` where the model has them: named after the agents, trailing goal waits trimmed,
+/// stated cost and makespan and solver info set.
+pub(crate) fn make_plan(
     instance: &Instance,
-    semantics: Semantics,
     paths: &[Path],
-    config: &CbsConfig,
-    seed: u64,
-    stats: &SolveStats,
+    vertex_of: impl Fn(StateId) -> VertexId,
+    headings: Option<Vec<Vec<ozomapf_core::Dir>>>,
+    info: PlanInfo<'_>,
 ) -> Plan {
     let grid = &instance.grid;
     let mut plan = Plan {
@@ -443,20 +461,24 @@ fn make_plan(
             .agents
             .iter()
             .zip(paths)
-            .map(|(a, p)| AgentPath { name: Some(a.name.clone()), cells: p.iter().map(|&v| grid.cell(v)).collect() })
+            .map(|(a, p)| AgentPath {
+                name: Some(a.name.clone()),
+                cells: p.iter().map(|&s| grid.cell(vertex_of(s))).collect(),
+            })
             .collect(),
-        semantics: Some(semantics),
-        objective: Some(config.objective.name().to_string()),
+        headings,
+        semantics: Some(info.semantics),
+        objective: Some(info.config.objective.name().to_string()),
         ..Plan::default()
     };
     plan.trim();
     plan.stated_cost = Some(Objective::Soc.of(paths));
     plan.stated_makespan = Some(paths.iter().map(|p| cost_of(p)).max().unwrap_or(0));
     plan.solver = Some(SolverInfo {
-        name: if config.suboptimality > 1.0 { "focal-cbs" } else { "cbs" }.to_string(),
+        name: info.solver.to_string(),
         version: ozomapf_core::VERSION.to_string(),
-        seed,
-        stats: stats_json(stats),
+        seed: info.seed,
+        stats: info.stats,
     });
     plan
 }

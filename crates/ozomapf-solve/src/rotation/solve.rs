@@ -5,10 +5,10 @@
 
 use super::states::{heading_of, rotation_states, start_states};
 use super::StartHeadings;
-use crate::cbs::{cost_of, search_motion, stats_json, Motion, Searched};
+use crate::cbs::{make_plan, search_motion, stats_json, Motion, PlanInfo, Searched};
 use crate::outcome::{NoPlanReason, SolveOptions, SolveOutcome, SolveStats};
 use crate::CbsConfig;
-use ozomapf_core::{AgentPath, Instance, Plan, Semantics, SolverInfo};
+use ozomapf_core::Instance;
 use std::time::Instant;
 
 /// Solves `instance` with rotations, optimal in sum-of-costs under `opts.semantics`.
@@ -47,47 +47,19 @@ pub fn solve_rotations_with(
     let motion = Motion { states: rotation_states(&instance.grid), starts: start_states(instance, start) };
     match search_motion(instance, opts, &config, started, motion) {
         Searched::Solved { states, cost, stats } => {
-            let plan = make_plan(instance, &states, &config, opts.semantics, opts.seed, &stats);
+            let mut m = stats_json(&stats);
+            m.insert("rotations".into(), true.into());
+            let info = PlanInfo {
+                semantics: opts.semantics,
+                config: &config,
+                solver: "cbs-rotations",
+                seed: opts.seed,
+                stats: m,
+            };
+            let headings = states.iter().map(|p| p.iter().map(|&s| heading_of(s)).collect()).collect();
+            let plan = make_plan(instance, &states, |s| s / 4, Some(headings), info);
             SolveOutcome::Solved { plan, cost, stats }
         }
         Searched::NoPlan(outcome) => outcome,
     }
-}
-
-fn make_plan(
-    instance: &Instance,
-    paths: &[std::rc::Rc<[u32]>],
-    config: &CbsConfig,
-    semantics: Semantics,
-    seed: u64,
-    stats: &SolveStats,
-) -> Plan {
-    let grid = &instance.grid;
-    let mut plan = Plan {
-        paths: instance
-            .agents
-            .iter()
-            .zip(paths)
-            .map(|(a, p)| AgentPath {
-                name: Some(a.name.clone()),
-                cells: p.iter().map(|&s| grid.cell(s / 4)).collect(),
-            })
-            .collect(),
-        headings: Some(paths.iter().map(|p| p.iter().map(|&s| heading_of(s)).collect()).collect()),
-        semantics: Some(semantics),
-        objective: Some(config.objective.name().to_string()),
-        ..Plan::default()
-    };
-    plan.trim();
-    plan.stated_cost = Some(paths.iter().map(|p| cost_of(p)).sum());
-    plan.stated_makespan = Some(paths.iter().map(|p| cost_of(p)).max().unwrap_or(0));
-    let mut m = stats_json(stats);
-    m.insert("rotations".into(), true.into());
-    plan.solver = Some(SolverInfo {
-        name: "cbs-rotations".to_string(),
-        version: ozomapf_core::VERSION.to_string(),
-        seed,
-        stats: m,
-    });
-    plan
 }

@@ -2,11 +2,13 @@
 //!
 //! `cargo run --release -p ozomapf-solve --example bench_movingai -- MAP SCEN K1,K2,.. \
 //!  [--time-limit S] [--semantics standard|m2u|both] [--heuristic zero|cg|wdg] [--no-targets] \
-//!  [--no-rectangles] [--no-corridors] [--suboptimality W]`
+//!  [--no-rectangles] [--no-corridors] [--suboptimality W] [--repeat N]`
 //!
 //! One row per instance (the first K agents of the scenario): map, k, semantics, solved,
 //! time_s, high-level expanded/generated, low-level expanded, cost, lower bound, rectangle and
-//! corridor splits. Every plan is
+//! corridor splits. With `--repeat N` each instance is solved N times in this process (for
+//! profiling the start-up cost with `perf`): the row is the first, cold, solve (as `ozomapf bench`
+//! sees it, in a fresh process) and stderr gets the median of the warm ones. Every plan is
 //! checked with the core validator. The MovingAI readers here are minimal on purpose (the
 //! formats module of ozomapf-core is the real one).
 
@@ -63,11 +65,12 @@ fn main() {
 fn run() -> Result<(), String> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let usage = "usage: bench_movingai MAP SCEN K1,K2,.. [--time-limit S] [--semantics standard|m2u|both] \
-                 [--heuristic zero|cg|wdg] [--no-targets] [--no-rectangles] [--no-corridors] [--suboptimality W]";
+                 [--heuristic zero|cg|wdg] [--no-targets] [--no-rectangles] [--no-corridors] [--suboptimality W] [--repeat N]";
     let mut positional = Vec::new();
     let mut time_limit = 60.0f64;
     let mut semantics = vec![Semantics::Standard];
     let mut config = CbsConfig::default();
+    let mut repeat = 1usize;
     let mut it = args.iter();
     while let Some(a) = it.next() {
         match a.as_str() {
@@ -79,6 +82,9 @@ fn run() -> Result<(), String> {
                 Some(s) => semantics = vec![s.parse()?],
                 None => return Err("--semantics needs a value".into()),
             },
+            "--repeat" => {
+                repeat = it.next().and_then(|s| s.parse().ok()).filter(|&n| n >= 1).ok_or("--repeat needs N >= 1")?;
+            }
             "--no-targets" => config.targets = false,
             "--no-rectangles" => config.rectangles = false,
             "--no-corridors" => config.corridors = false,
@@ -119,6 +125,21 @@ fn run() -> Result<(), String> {
         for &sem in &semantics {
             let opts = SolveOptions { semantics: sem, time_limit: Some(Duration::from_secs_f64(time_limit)), seed: 0 };
             let out = solve_with(&inst, &opts, &config);
+            if repeat > 1 {
+                let mut warm: Vec<f64> = (1..repeat)
+                    .map(|_| {
+                        let t = std::time::Instant::now();
+                        solve_with(&inst, &opts, &config);
+                        t.elapsed().as_secs_f64()
+                    })
+                    .collect();
+                warm.sort_by(f64::total_cmp);
+                eprintln!(
+                    "{map_name} k={k} {sem}: warm median {:.6} s over {} solves",
+                    warm[warm.len() / 2],
+                    repeat - 1
+                );
+            }
             let (solved, cost, stats) = match &out {
                 SolveOutcome::Solved { plan, cost, stats } => {
                     let v = validate(&inst, plan, sem).map_err(|v| format!("invalid plan: {v}"))?;
@@ -130,7 +151,7 @@ fn run() -> Result<(), String> {
                 SolveOutcome::NoPlan { stats, .. } => ("no", "-".to_string(), stats),
             };
             println!(
-                "{map_name}\t{k}\t{sem}\t{solved}\t{:.3}\t{}\t{}\t{}\t{cost}\t{}\t{}\t{}",
+                "{map_name}\t{k}\t{sem}\t{solved}\t{:.6}\t{}\t{}\t{}\t{cost}\t{}\t{}\t{}",
                 stats.time_s,
                 stats.expanded,
                 stats.generated,

@@ -57,7 +57,7 @@ use crate::outcome::{NoPlanReason, SolveOptions, SolveOutcome, SolveStats};
 use crate::state_graph::{StateGraph, StateId};
 use crate::vertex_cover::{min_vertex_cover, min_weighted_vertex_cover};
 use ozomapf_core::{AgentPath, Instance, Plan, Semantics, SolverInfo, VertexId};
-use std::cell::RefCell;
+use std::cell::{OnceCell, RefCell};
 use std::rc::Rc;
 use std::time::Instant;
 
@@ -76,8 +76,9 @@ const PAIR_NODE_LIMIT: u64 = 64;
 struct Shared<'a> {
     instance: &'a Instance,
     semantics: Semantics,
-    /// The tile graph (vertices and their neighbours).
-    graph: Graph,
+    /// The tile graph (vertices and their neighbours), built when first needed (by corridor
+    /// reasoning: most solves never need it).
+    graph: OnceCell<Graph>,
     /// The motion model the low level and the MDDs search over.
     states: StateGraph,
     heur: Heuristics,
@@ -90,6 +91,10 @@ struct Shared<'a> {
 }
 
 impl Shared<'_> {
+    fn graph(&self) -> &Graph {
+        self.graph.get_or_init(|| Graph::new(&self.instance.grid))
+    }
+
     fn timed_out(&self) -> bool {
         self.deadline.is_some_and(|d| Instant::now() >= d)
     }
@@ -351,16 +356,15 @@ pub(crate) fn search_motion(
     let deadline = opts.time_limit.and_then(|d| started.checked_add(d));
     let mut stats = SolveStats::default();
     let grid = &instance.grid;
-    let graph = Graph::new(grid);
     let vertex = |c| grid.vertex(c).unwrap_or(0); // check() put every start and goal on the grid
     let starts: Vec<VertexId> = instance.agents.iter().map(|a| vertex(a.start)).collect();
     let goals: Vec<VertexId> = instance.agents.iter().map(|a| vertex(a.goal)).collect();
     let Motion { states, starts: start_states } = motion;
-    let heur = Heuristics::new(&states, &goals);
+    let heur = Heuristics::new(&states, &goals, &starts);
     let mut sic = 0u64;
     for (i, a) in instance.agents.iter().enumerate() {
-        let table = heur.table(i);
-        let d = start_states[i].iter().map(|&s| table[s as usize]).min().unwrap_or(u32::MAX);
+        let mut table = heur.to_goal(i).borrow_mut();
+        let d = start_states[i].iter().map(|&s| table.get(&states, s)).min().unwrap_or(u32::MAX);
         if d == u32::MAX {
             let message = format!("agent '{}' cannot reach its goal {} from its start {}", a.name, a.goal, a.start);
             stats.time_s = started.elapsed().as_secs_f64();
@@ -373,7 +377,7 @@ pub(crate) fn search_motion(
     let sh = Shared {
         instance,
         semantics: opts.semantics,
-        graph,
+        graph: OnceCell::new(),
         states,
         heur,
         starts,
@@ -500,7 +504,7 @@ impl<'s, 'a> Cbs<'s, 'a> {
         config: &CbsConfig,
         node_limit: Option<u64>,
     ) -> Self {
-        let n = sh.graph.num_vertices();
+        let n = sh.states.num_vertices();
         Cbs {
             sh,
             agents,
@@ -555,7 +559,7 @@ impl<'s, 'a> Cbs<'s, 'a> {
         let q = Query {
             starts: &self.sh.start_states[global],
             goal: self.sh.goals[global],
-            h: self.sh.heur.table(global),
+            h: self.sh.heur.to_goal(global),
             constraints: &self.table,
             cat: Some(&self.cat),
             deadline: self.sh.deadline,
@@ -575,7 +579,7 @@ impl<'s, 'a> Cbs<'s, 'a> {
     fn run(&mut self) -> Ended {
         let k = self.agents.len();
         // Root: shortest paths, each avoiding conflicts with the ones already planned.
-        self.cat.reset(self.sh.semantics, self.sh.graph.num_vertices());
+        self.cat.reset(self.sh.semantics, self.sh.states.num_vertices());
         let mut root_paths = Vec::with_capacity(k);
         for i in 0..k {
             if self.sh.timed_out() {
@@ -873,7 +877,7 @@ impl<'s, 'a> Cbs<'s, 'a> {
             &self.sh.states,
             &self.sh.start_states[global],
             self.sh.goals[global],
-            self.sh.heur.table(global),
+            &mut self.sh.heur.to_goal(global).borrow_mut(),
             &self.table,
             cost,
             &mut self.mark,

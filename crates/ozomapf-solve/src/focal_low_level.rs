@@ -25,7 +25,11 @@
 use crate::avoidance::AvoidanceTable;
 use crate::constraints::ConstraintTable;
 use crate::graph::Graph;
+use crate::heuristics::ToGoal;
+use crate::state_graph::StateGraph;
+use crate::visited::VisitedMap;
 use ozomapf_core::VertexId;
+use std::cell::RefCell;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 use std::time::Instant;
@@ -49,8 +53,10 @@ pub enum FocalSearch {
 pub struct FocalQuery<'a> {
     pub start: VertexId,
     pub goal: VertexId,
-    /// Distances to the goal (from [`crate::heuristics::Heuristics`]).
-    pub h: &'a [u32],
+    /// Distances to the goal (from [`crate::heuristics::Heuristics`]) over `states`, the plain
+    /// grid's state graph.
+    pub h: &'a RefCell<ToGoal>,
+    pub states: &'a StateGraph,
     pub constraints: &'a ConstraintTable,
     /// The other agents' paths.
     pub cat: &'a AvoidanceTable,
@@ -113,10 +119,8 @@ pub struct FocalLowLevel {
     buckets: Vec<Vec<u32>>,
     live: Vec<u32>,
     focal: BinaryHeap<FocalItem>,
-    /// See [`crate::low_level`]: state -> best node, valid where `best_stamp` is `stamp`.
-    best: Vec<u32>,
-    best_stamp: Vec<u32>,
-    stamp: u32,
+    /// See [`crate::low_level`]: state -> best node.
+    best: VisitedMap,
     /// Expansions over all searches.
     pub expanded: u64,
     /// Searches run.
@@ -134,35 +138,27 @@ impl FocalLowLevel {
         self.nodes.clear();
         self.focal.clear();
         let ct = q.constraints;
-        if q.h[q.start as usize] == u32::MAX || ct.vertex_forbidden(q.start, 0) || ct.goal_blocked() {
+        let mut h = q.h.borrow_mut();
+        let h0 = h.get(q.states, q.start);
+        if h0 == u32::MAX || ct.vertex_forbidden(q.start, 0) || ct.goal_blocked() {
             return FocalSearch::NoPath;
         }
         let cap = ct.max_time().max(q.cat.horizon()) + 1;
         let n = graph.num_vertices();
-        let need = (cap as usize + 1) * (n + 1);
-        if self.best.len() < need {
-            self.best.resize(need, 0);
-            self.best_stamp.resize(need, 0);
-        }
-        self.stamp = self.stamp.wrapping_add(1);
-        if self.stamp == 0 {
-            self.best_stamp.iter_mut().for_each(|s| *s = 0);
-            self.stamp = 1;
-        }
-        let stamp = self.stamp;
-        let key = |v: VertexId, t: u32, held: bool| t.min(cap) as usize * (n + 1) + if held { n } else { v as usize };
+        self.best.clear();
+        let key = |v: VertexId, t: u32, held: bool| {
+            t.min(cap) as u64 * (n as u64 + 1) + if held { n as u64 } else { v as u64 }
+        };
         let goal_free = ct.goal_free_from();
-        let heur = |v: VertexId, t: u32| q.h[v as usize].max(goal_free.saturating_sub(t));
 
-        let f0 = heur(q.start, 0);
+        let f0 = h0.max(goal_free);
         let mut f_min = f0;
         let mut threshold = focal_threshold(f_min.max(q.known_bound), q.w);
         // Buckets f0..=f_max are in use (cleared at the end of the search).
         let mut f_max = f0;
         self.bucket_push(f0, 0);
         self.nodes.push(Node { v: q.start, t: 0, f: f0, conflicts: 0, parent: NO_PARENT, held: false, open: true });
-        self.best[key(q.start, 0, false)] = 0;
-        self.best_stamp[key(q.start, 0, false)] = stamp;
+        self.best.insert(key(q.start, 0, false), 0);
         self.focal.push(FocalItem { conflicts: 0, f: f0, h: f0, idx: 0 });
         let mut since_check = 0u64;
         let result = loop {
@@ -210,16 +206,18 @@ impl FocalLowLevel {
             }
             let t = node.t + 1;
             let nbrs = graph.neighbours(node.v);
+            let into_u = q.cat.arrivals(node.v, t);
             for k in 0..=nbrs.len() {
                 let v = if k == nbrs.len() { node.v } else { nbrs[k] };
-                if q.h[v as usize] == u32::MAX || ct.move_forbidden(node.v, v, t) {
+                let hv = h.get(q.states, v);
+                if hv == u32::MAX || ct.move_forbidden(node.v, v, t) {
                     continue;
                 }
-                let conflicts = node.conflicts + q.cat.step_conflicts(node.v, v, t);
+                let conflicts = node.conflicts + q.cat.step_conflicts_with(into_u, node.v, v, t);
                 let held = v == q.goal && node.v == q.goal;
                 let k = key(v, t, held);
-                if self.best_stamp[k] == stamp {
-                    let oi = self.best[k] as usize;
+                if let Some(oi) = self.best.get(k) {
+                    let oi = oi as usize;
                     let o = self.nodes[oi];
                     if (o.t, o.conflicts) <= (t, conflicts) {
                         continue;
@@ -229,12 +227,11 @@ impl FocalLowLevel {
                         self.live[o.f as usize] -= 1;
                     }
                 }
-                let h = heur(v, t);
+                let h = hv.max(goal_free.saturating_sub(t));
                 let f = t + h;
                 let idx = self.nodes.len() as u32;
                 self.nodes.push(Node { v, t, f, conflicts, parent: item.idx, held, open: true });
-                self.best[k] = idx;
-                self.best_stamp[k] = stamp;
+                self.best.insert(k, idx);
                 self.bucket_push(f, idx);
                 f_max = f_max.max(f);
                 if f <= threshold {

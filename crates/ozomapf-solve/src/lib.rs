@@ -41,6 +41,7 @@ pub mod rotation;
 pub mod smoothing;
 pub mod state_graph;
 pub mod vertex_cover;
+mod visited;
 
 pub use cbs::{CbsConfig, Heuristic, Objective};
 pub use outcome::{NoPlanReason, SolveOptions, SolveOutcome, SolveStats};

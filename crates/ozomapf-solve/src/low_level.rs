@@ -25,8 +25,11 @@
 
 use crate::avoidance::AvoidanceTable;
 use crate::constraints::ConstraintTable;
+use crate::heuristics::ToGoal;
 use crate::state_graph::{StateGraph, StateId};
+use crate::visited::VisitedMap;
 use ozomapf_core::VertexId;
+use std::cell::RefCell;
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 use std::time::Instant;
@@ -52,7 +55,7 @@ pub struct Query<'a> {
     pub starts: &'a [StateId],
     pub goal: VertexId,
     /// Distances from each state to the goal (from [`crate::heuristics::Heuristics`]).
-    pub h: &'a [u32],
+    pub h: &'a RefCell<ToGoal>,
     pub constraints: &'a ConstraintTable,
     pub cat: Option<&'a AvoidanceTable>,
     pub deadline: Option<Instant>,
@@ -97,11 +100,8 @@ pub struct LowLevel {
     nodes: Vec<Node>,
     open: BinaryHeap<OpenItem>,
     /// min(t, cap) * (num_states + states_per_vertex) + s (or, for a held goal state, num_states +
-    /// its index at the goal) -> index of the best node for that state, valid where
-    /// `best_stamp` equals `stamp` (so the table need not be cleared between searches).
-    best: Vec<u32>,
-    best_stamp: Vec<u32>,
-    stamp: u32,
+    /// its index at the goal) -> index of the best node for that state.
+    best: VisitedMap,
     /// Expansions over all searches.
     pub expanded: u64,
     /// Searches run.
@@ -126,45 +126,33 @@ impl LowLevel {
         let n = graph.num_states();
         // Extra slots per time step: the goal's states reached from the goal (`Node::held`).
         let width = n + graph.states_per_vertex() as usize;
-        let need = (cap as usize + 1) * width;
-        if self.best.len() < need {
-            // Fresh zeroed tables (not `resize`): the allocator hands out untouched zero pages,
-            // so a large map costs only the pages a search visits. A stamp of 0 is never current.
-            let grown = need.max(self.best.len() + self.best.len() / 2);
-            self.best = vec![0; grown];
-            self.best_stamp = vec![0; grown];
-        }
-        self.stamp = self.stamp.wrapping_add(1);
-        if self.stamp == 0 {
-            self.best_stamp.iter_mut().for_each(|s| *s = 0);
-            self.stamp = 1;
-        }
-        let stamp = self.stamp;
+        self.best.clear();
         let key = |s: StateId, t: u32, held: bool| {
-            t.min(cap) as usize * width + if held { n + graph.index_of(s) as usize } else { s as usize }
+            t.min(cap) as u64 * width as u64 + if held { (n + graph.index_of(s) as usize) as u64 } else { s as u64 }
         };
         let goal_free = ct.goal_free_from();
-        let heur = |s: StateId, t: u32| q.h[s as usize].max(goal_free.saturating_sub(t));
+        let mut h = q.h.borrow_mut();
 
         for &s in q.starts {
-            if q.h[s as usize] == u32::MAX || ct.vertex_forbidden(graph.vertex_of(s), 0) {
+            let hs = h.get(graph, s);
+            if hs == u32::MAX || ct.vertex_forbidden(graph.vertex_of(s), 0) {
                 continue;
             }
             let k = key(s, 0, false);
-            if self.best_stamp[k] == stamp {
+            if self.best.get(k).is_some() {
                 continue; // listed twice
             }
             let idx = self.nodes.len() as u32;
             self.nodes.push(Node { s, t: 0, conflicts: 0, parent: NO_PARENT, held: false });
-            self.best[k] = idx;
-            self.best_stamp[k] = stamp;
-            self.open.push(OpenItem { f: heur(s, 0), conflicts: 0, h: heur(s, 0), idx });
+            self.best.insert(k, idx);
+            let f = hs.max(goal_free);
+            self.open.push(OpenItem { f, conflicts: 0, h: f, idx });
         }
         let mut since_check = 0u64;
         while let Some(item) = self.open.pop() {
             let node = self.nodes[item.idx as usize];
             let k = key(node.s, node.t, node.held);
-            if self.best[k] != item.idx {
+            if self.best.get(k) != Some(item.idx) {
                 continue; // superseded by a better node for the same state
             }
             let u = graph.vertex_of(node.s);
@@ -181,26 +169,28 @@ impl LowLevel {
             }
             let t = node.t + 1;
             let succ = graph.successors(node.s);
+            let into_u = q.cat.map(|c| c.arrivals(u, t));
             for k in 0..=succ.len() {
                 let s = if k == succ.len() { node.s } else { succ[k] };
                 let v = graph.vertex_of(s);
-                if q.h[s as usize] == u32::MAX || ct.move_forbidden(u, v, t) {
+                let hs = h.get(graph, s);
+                if hs == u32::MAX || ct.move_forbidden(u, v, t) {
                     continue;
                 }
-                let conflicts = node.conflicts + q.cat.map_or(0, |c| c.step_conflicts(u, v, t));
+                let conflicts =
+                    node.conflicts + q.cat.zip(into_u).map_or(0, |(c, a)| c.step_conflicts_with(a, u, v, t));
                 let held = v == q.goal && u == q.goal;
                 let k = key(s, t, held);
-                if self.best_stamp[k] == stamp {
-                    let o = self.nodes[self.best[k] as usize];
+                if let Some(o) = self.best.get(k) {
+                    let o = self.nodes[o as usize];
                     if (o.t, o.conflicts) <= (t, conflicts) {
                         continue;
                     }
                 }
                 let idx = self.nodes.len() as u32;
                 self.nodes.push(Node { s, t, conflicts, parent: item.idx, held });
-                self.best[k] = idx;
-                self.best_stamp[k] = stamp;
-                let h = heur(s, t);
+                self.best.insert(k, idx);
+                let h = hs.max(goal_free.saturating_sub(t));
                 self.open.push(OpenItem { f: t + h, conflicts, h, idx });
             }
         }

@@ -22,6 +22,7 @@
 //! reused between builds ([`MddScratch`]).
 
 use crate::constraints::{Constraint, ConstraintTable};
+use crate::heuristics::ToGoal;
 use crate::state_graph::{StateGraph, StateId};
 use ozomapf_core::VertexId;
 
@@ -74,7 +75,7 @@ impl Mdd {
         graph: &StateGraph,
         starts: &[StateId],
         goal: VertexId,
-        h: &[u32],
+        h: &mut ToGoal,
         constraints: &ConstraintTable,
         cost: u32,
         scratch: &mut MddScratch,
@@ -87,7 +88,7 @@ impl Mdd {
             starts
                 .iter()
                 .copied()
-                .filter(|&s| h[s as usize] <= cost && !constraints.vertex_forbidden(graph.vertex_of(s), 0)),
+                .filter(|&s| h.get(graph, s) <= cost && !constraints.vertex_forbidden(graph.vertex_of(s), 0)),
         );
         states.sort_unstable();
         states.dedup();
@@ -101,7 +102,8 @@ impl Mdd {
                 let succ = graph.successors(a);
                 for k in 0..=succ.len() {
                     let b = if k == succ.len() { a } else { succ[k] };
-                    if h[b as usize] == u32::MAX || t + h[b as usize] > cost || mark[b as usize] == t {
+                    let hb = h.get(graph, b);
+                    if hb == u32::MAX || t + hb > cost || mark[b as usize] == t {
                         continue;
                     }
                     if constraints.move_forbidden(u, graph.vertex_of(b), t) {

@@ -25,6 +25,8 @@ pub struct StateGraph {
     /// Each vertex has `1 << shift` states; state `s` stands on vertex `s >> shift`.
     shift: u32,
     num_vertices: usize,
+    /// Vertex `v` is the tile `(v % width, v / width)` (for [`StateGraph::manhattan`]).
+    width: u32,
     /// Successors of `s` are `succ[first[s]..first[s + 1]]`.
     first: Vec<u32>,
     succ: Vec<StateId>,
@@ -47,13 +49,21 @@ impl StateGraph {
     /// The plain grid: one state per vertex, the vertex's neighbours as successors (in
     /// [`ozomapf_core::Dir::ALL`] order).
     pub fn grid(grid: &Grid) -> StateGraph {
-        let (first, succ) = csr((0..grid.num_tiles() as VertexId).map(|v| grid.neighbours(v).collect()));
-        StateGraph { shift: 0, num_vertices: grid.num_tiles(), first, succ, pred: None, plain_grid: true }
+        let n = grid.num_tiles();
+        let mut first = Vec::with_capacity(n + 1);
+        let mut succ = Vec::with_capacity(4 * n);
+        first.push(0);
+        for v in 0..n as VertexId {
+            succ.extend(grid.neighbours(v));
+            first.push(succ.len() as u32);
+        }
+        StateGraph { shift: 0, num_vertices: n, width: grid.width(), first, succ, pred: None, plain_grid: true }
     }
 
     /// A graph of `num_vertices << shift` states with these successor lists (one per state, in
-    /// state order), for other motion models.
-    pub fn from_successors(num_vertices: usize, shift: u32, successors: Vec<Vec<StateId>>) -> StateGraph {
+    /// state order), for other motion models on a grid `width` tiles wide: every step must go
+    /// to a state of the same vertex or of a grid neighbour (see [`StateGraph::manhattan`]).
+    pub fn from_successors(num_vertices: usize, width: u32, shift: u32, successors: Vec<Vec<StateId>>) -> StateGraph {
         let n = num_vertices << shift;
         assert_eq!(successors.len(), n, "one successor list per state");
         let mut preds: Vec<Vec<StateId>> = vec![Vec::new(); n];
@@ -64,7 +74,7 @@ impl StateGraph {
         }
         let (first, succ) = csr(successors.into_iter());
         let pred = Some(csr(preds.into_iter()));
-        StateGraph { shift, num_vertices, first, succ, pred, plain_grid: false }
+        StateGraph { shift, num_vertices, width, first, succ, pred, plain_grid: false }
     }
 
     /// True for the plain grid (state = vertex, moves to the four neighbours): reasoning that
@@ -112,11 +122,23 @@ impl StateGraph {
         &self.succ[self.first[s as usize] as usize..self.first[s as usize + 1] as usize]
     }
 
-    fn predecessors(&self, s: StateId) -> &[StateId] {
+    /// The states from which `s` is reachable in one step, besides `s` itself.
+    #[inline]
+    pub fn predecessors(&self, s: StateId) -> &[StateId] {
         match &self.pred {
             Some((first, pred)) => &pred[first[s as usize] as usize..first[s as usize + 1] as usize],
             None => self.successors(s),
         }
+    }
+
+    /// The Manhattan distance between the tiles of vertices `a` and `b`: a lower bound on the
+    /// steps between any of their states, one that changes by at most one per step (each step
+    /// stays on a tile or moves to a grid neighbour), so a consistent A* heuristic.
+    #[inline]
+    pub fn manhattan(&self, a: VertexId, b: VertexId) -> u32 {
+        let (ax, ay) = (a % self.width, a / self.width);
+        let (bx, by) = (b % self.width, b / self.width);
+        ax.abs_diff(bx) + ay.abs_diff(by)
     }
 
     /// The vertices of a state path.
@@ -171,7 +193,7 @@ mod tests {
     #[test]
     fn backward_distances_follow_directed_successors() {
         // Two vertices, two states each: 0 -> 1 -> 2 -> 3 (a one-way chain), nothing back.
-        let g = StateGraph::from_successors(2, 1, vec![vec![1], vec![2], vec![3], vec![]]);
+        let g = StateGraph::from_successors(2, 2, 1, vec![vec![1], vec![2], vec![3], vec![]]);
         assert!(!g.is_grid());
         assert_eq!(g.vertex_of(3), 1);
         assert_eq!(g.distances_to(1), vec![2, 1, 0, 0]);

@@ -94,7 +94,7 @@ fn focal_low_level_bound_against_optimal() {
     let (mut found, mut looser) = (0, 0);
     for case in 0..400 {
         let (start, goal) = (rng.range(0, n - 1) as u32, rng.range(0, n - 1) as u32);
-        let heur = Heuristics::new(&states, &[goal]);
+        let heur = Heuristics::new(&states, &[goal], &[start]);
         let mut table = ConstraintTable::new(goal);
         for _ in 0..rng.range(0, 12) {
             let (v, t) = (rng.range(0, n - 1) as u32, rng.range(1, 12) as u32);
@@ -120,7 +120,7 @@ fn focal_low_level_bound_against_optimal() {
         let w = WEIGHTS[case % 3];
         let starts = [start];
         let oq =
-            Query { starts: &starts, goal, h: heur.table(0), constraints: &table, cat: Some(&cat), deadline: None };
+            Query { starts: &starts, goal, h: heur.to_goal(0), constraints: &table, cat: Some(&cat), deadline: None };
         let best = optimal.search(&states, &oq);
         // Half the searches are told the shortest cost (as EECBS does), half find their own bound.
         let known_bound = match &best {
@@ -130,7 +130,8 @@ fn focal_low_level_bound_against_optimal() {
         let q = FocalQuery {
             start,
             goal,
-            h: heur.table(0),
+            h: heur.to_goal(0),
+            states: &states,
             constraints: &table,
             cat: &cat,
             w,

@@ -42,12 +42,12 @@ impl Cbs<'_, '_> {
                 }
                 self.load_constraints(locs[agent].0, agent);
                 let start = sh.starts[self.agents[agent]];
-                let t = corridor::earliest_arrival(&sh.graph, &self.table, start, e, limit, &mut self.arrival);
+                let t = corridor::earliest_arrival(sh.graph(), &self.table, start, e, limit, &mut self.arrival);
                 self.arrival_cache.insert((locs[agent], e), t);
                 self.bytes += 32;
                 t
             };
-            let found = corridor::find(&sh.graph, &mut sh.corridors.borrow_mut(), c, pa, pb, earliest);
+            let found = corridor::find(sh.graph(), &mut sh.corridors.borrow_mut(), c, pa, pb, earliest);
             if let Some(split) = found {
                 let [(a, Constraint::Range { v: va, t1: ra, .. }), (b, Constraint::Range { v: vb, t1: rb, .. })] =
                     split
@@ -55,7 +55,7 @@ impl Cbs<'_, '_> {
                     unreachable!("corridor splits are range constraints")
                 };
                 let (ma, mb) = (self.mdd(locs[a]), self.mdd(locs[b]));
-                let g = &self.sh.graph;
+                let g = self.sh.graph();
                 let cclass = class_of([corridor::range_raises(g, &ma, va, ra), corridor::range_raises(g, &mb, vb, rb)]);
                 if cclass.rank() >= class.rank() {
                     return Some(Classified { class: cclass, kind: SplitKind::Corridor, split });

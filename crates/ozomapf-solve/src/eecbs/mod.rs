@@ -203,10 +203,10 @@ pub fn solve(instance: &Instance, opts: &SolveOptions, config: &CbsConfig) -> So
     let starts: Vec<VertexId> = instance.agents.iter().map(|a| vertex(a.start)).collect();
     let goals: Vec<VertexId> = instance.agents.iter().map(|a| vertex(a.goal)).collect();
     let states = StateGraph::grid(grid);
-    let heur = Heuristics::new(&states, &goals);
+    let heur = Heuristics::new(&states, &goals, &starts);
     let mut sic = 0u64;
     for (i, a) in instance.agents.iter().enumerate() {
-        let d = heur.table(i)[starts[i] as usize];
+        let d = heur.to_goal(i).borrow_mut().get(&states, starts[i]);
         if d == u32::MAX {
             let message = format!("agent '{}' cannot reach its goal {} from its start {}", a.name, a.goal, a.start);
             stats.time_s = started.elapsed().as_secs_f64();
@@ -324,7 +324,7 @@ impl Eecbs<'_> {
         let q = Query {
             starts: std::slice::from_ref(&self.starts[i]),
             goal: self.goals[i],
-            h: self.heur.table(i),
+            h: self.heur.to_goal(i),
             constraints: &self.table,
             cat: None,
             deadline: self.deadline,
@@ -338,7 +338,8 @@ impl Eecbs<'_> {
             known_bound,
             start: self.starts[i],
             goal: self.goals[i],
-            h: self.heur.table(i),
+            h: self.heur.to_goal(i),
+            states: &self.states,
             constraints: &self.table,
             cat: &self.cat,
             w: self.w,
@@ -544,7 +545,7 @@ impl Eecbs<'_> {
             &self.states,
             std::slice::from_ref(&self.starts[agent]),
             self.goals[agent],
-            self.heur.table(agent),
+            &mut self.heur.to_goal(agent).borrow_mut(),
             &self.table,
             cost,
             &mut self.mark,

@@ -54,7 +54,7 @@ pub fn rotation_states(grid: &Grid) -> StateGraph {
             succ.push(out);
         }
     }
-    StateGraph::from_successors(n, SHIFT, succ)
+    StateGraph::from_successors(n, grid.width(), SHIFT, succ)
 }
 
 /// Per agent of a well-formed `instance`, the states it may start in under `start` (which must

@@ -1,7 +1,7 @@
 //! A MAPF instance: a grid, agents with a name, a start and a goal, and a title.
 
 use crate::grid::{Cell, Grid};
-use std::collections::HashMap;
+use std::collections::BTreeMap;
 
 /// One agent (robot).
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -59,9 +59,10 @@ impl Instance {
         if self.agents.is_empty() {
             return Err((0, InstanceProblem::NoAgents));
         }
-        let mut names: HashMap<&str, usize> = HashMap::new();
-        let mut starts: HashMap<Cell, usize> = HashMap::new();
-        let mut goals: HashMap<Cell, usize> = HashMap::new();
+        // Ordered maps: no hasher to seed (a solve of a few agents should not pay for one).
+        let mut names: BTreeMap<&str, usize> = BTreeMap::new();
+        let mut starts: BTreeMap<Cell, usize> = BTreeMap::new();
+        let mut goals: BTreeMap<Cell, usize> = BTreeMap::new();
         for (i, a) in self.agents.iter().enumerate() {
             if names.insert(&a.name, i).is_some() {
                 return Err((i, InstanceProblem::DuplicateName { name: a.name.clone() }));

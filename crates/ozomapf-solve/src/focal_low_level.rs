@@ -216,7 +216,8 @@ impl FocalLowLevel {
                 let conflicts = node.conflicts + q.cat.step_conflicts_with(into_u, node.v, v, t);
                 let held = v == q.goal && node.v == q.goal;
                 let k = key(v, t, held);
-                if let Some(oi) = self.best.get(k) {
+                let (old, entry) = self.best.entry(k);
+                if let Some(oi) = old {
                     let oi = oi as usize;
                     let o = self.nodes[oi];
                     if (o.t, o.conflicts) <= (t, conflicts) {
@@ -231,7 +232,7 @@ impl FocalLowLevel {
                 let f = t + h;
                 let idx = self.nodes.len() as u32;
                 self.nodes.push(Node { v, t, f, conflicts, parent: item.idx, held, open: true });
-                self.best.insert(k, idx);
+                self.best.set(entry, idx);
                 self.bucket_push(f, idx);
                 f_max = f_max.max(f);
                 if f <= threshold {

@@ -66,7 +66,8 @@ impl ToGoal {
         let mut t = ToGoal {
             dist: vec![u32::MAX; n],
             g: vec![u32::MAX; n],
-            open: Default::default(),
+            // Room for a small map's search, so that it does not grow them step by step.
+            open: std::array::from_fn(|_| Vec::with_capacity(32)),
             f,
             guide,
             exhausted: false,

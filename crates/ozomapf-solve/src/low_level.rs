@@ -30,7 +30,7 @@ use crate::state_graph::{StateGraph, StateId};
 use crate::visited::VisitedMap;
 use ozomapf_core::VertexId;
 use std::cell::RefCell;
-use std::cmp::Ordering;
+use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::time::Instant;
 
@@ -72,23 +72,20 @@ struct Node {
     held: bool,
 }
 
-#[derive(Copy, Clone, Debug, PartialEq, Eq)]
-struct OpenItem {
-    f: u32,
-    conflicts: u32,
-    h: u32,
-    idx: u32,
-}
+/// An OPEN entry: (f, conflicts, h, node index) packed into one integer, most significant
+/// first, so that ordering entries is one integer comparison.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+struct OpenItem(u128);
 
-impl Ord for OpenItem {
-    /// Reversed, so that `BinaryHeap` (a max-heap) pops the smallest (f, conflicts, h, idx).
-    fn cmp(&self, other: &Self) -> Ordering {
-        (other.f, other.conflicts, other.h, other.idx).cmp(&(self.f, self.conflicts, self.h, self.idx))
+impl OpenItem {
+    #[inline]
+    fn new(f: u32, conflicts: u32, h: u32, idx: u32) -> OpenItem {
+        OpenItem((f as u128) << 96 | (conflicts as u128) << 64 | (h as u128) << 32 | idx as u128)
     }
-}
-impl PartialOrd for OpenItem {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
+
+    #[inline]
+    fn idx(self) -> u32 {
+        self.0 as u32
     }
 }
 
@@ -98,7 +95,8 @@ const NO_PARENT: u32 = u32::MAX;
 #[derive(Default)]
 pub struct LowLevel {
     nodes: Vec<Node>,
-    open: BinaryHeap<OpenItem>,
+    /// A min-heap (`Reverse`): the least (f, conflicts, h, index) first.
+    open: BinaryHeap<Reverse<OpenItem>>,
     /// min(t, cap) * (num_states + states_per_vertex) + s (or, for a held goal state, num_states +
     /// its index at the goal) -> index of the best node for that state.
     best: VisitedMap,
@@ -146,18 +144,19 @@ impl LowLevel {
             self.nodes.push(Node { s, t: 0, conflicts: 0, parent: NO_PARENT, held: false });
             self.best.insert(k, idx);
             let f = hs.max(goal_free);
-            self.open.push(OpenItem { f, conflicts: 0, h: f, idx });
+            self.open.push(Reverse(OpenItem::new(f, 0, f, idx)));
         }
         let mut since_check = 0u64;
-        while let Some(item) = self.open.pop() {
-            let node = self.nodes[item.idx as usize];
+        while let Some(Reverse(item)) = self.open.pop() {
+            let item_idx = item.idx();
+            let node = self.nodes[item_idx as usize];
             let k = key(node.s, node.t, node.held);
-            if self.best.get(k) != Some(item.idx) {
+            if self.best.get(k) != Some(item_idx) {
                 continue; // superseded by a better node for the same state
             }
             let u = graph.vertex_of(node.s);
             if u == q.goal && node.t >= goal_free && !node.held {
-                return Search::Found(self.path_to(item.idx));
+                return Search::Found(self.path_to(item_idx));
             }
             self.expanded += 1;
             since_check += 1;
@@ -181,17 +180,18 @@ impl LowLevel {
                     node.conflicts + q.cat.zip(into_u).map_or(0, |(c, a)| c.step_conflicts_with(a, u, v, t));
                 let held = v == q.goal && u == q.goal;
                 let k = key(s, t, held);
-                if let Some(o) = self.best.get(k) {
+                let (old, entry) = self.best.entry(k);
+                if let Some(o) = old {
                     let o = self.nodes[o as usize];
                     if (o.t, o.conflicts) <= (t, conflicts) {
                         continue;
                     }
                 }
                 let idx = self.nodes.len() as u32;
-                self.nodes.push(Node { s, t, conflicts, parent: item.idx, held });
-                self.best.insert(k, idx);
+                self.nodes.push(Node { s, t, conflicts, parent: item_idx, held });
+                self.best.set(entry, idx);
                 let h = hs.max(goal_free.saturating_sub(t));
-                self.open.push(OpenItem { f: t + h, conflicts, h, idx });
+                self.open.push(Reverse(OpenItem::new(t + h, conflicts, h, idx)));
             }
         }
         Search::NoPath

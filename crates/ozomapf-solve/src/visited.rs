@@ -28,6 +28,13 @@ pub struct VisitedMap {
 
 const MIN_SLOTS: usize = 1 << 8;
 
+/// Where [`VisitedMap::entry`] found or would put a key.
+#[derive(Copy, Clone, Debug)]
+pub struct Entry {
+    slot: usize,
+    key: u64,
+}
+
 #[inline]
 fn home(key: u64, mask: usize) -> usize {
     // Fibonacci hashing: the high bits of key * 2^64 / phi.
@@ -88,6 +95,38 @@ impl VisitedMap {
         }
     }
 
+    /// The value stored for `key`, and a handle to store a value for it with
+    /// [`VisitedMap::set`] (one probe for a look-up followed by an insert).
+    #[inline]
+    pub fn entry(&mut self, key: u64) -> (Option<u32>, Entry) {
+        if 2 * (self.len + 1) > self.slots.len() {
+            self.grow();
+        }
+        let mask = self.slots.len() - 1;
+        let mut i = home(key, mask);
+        loop {
+            let s = &self.slots[i];
+            if s.stamp != self.stamp {
+                return (None, Entry { slot: i, key });
+            }
+            if s.key == key {
+                return (Some(s.value), Entry { slot: i, key });
+            }
+            i = (i + 1) & mask;
+        }
+    }
+
+    /// Stores `value` for the entry's key (no other key may have been stored since the entry
+    /// was taken).
+    #[inline]
+    pub fn set(&mut self, e: Entry, value: u32) {
+        let s = &mut self.slots[e.slot];
+        if s.stamp != self.stamp {
+            self.len += 1;
+        }
+        *s = Slot { key: e.key, value, stamp: self.stamp };
+    }
+
     /// Doubles the table, keeping this search's entries.
     fn grow(&mut self) {
         let size = (2 * self.slots.len()).max(MIN_SLOTS);
@@ -125,8 +164,13 @@ mod tests {
             let (n, range) = if search % 5 == 0 { (5000, 1 << 40) } else { (rng(300), 2000) };
             for _ in 0..n {
                 let (k, v) = (rng(range), rng(1 << 30) as u32);
-                if rng(2) == 0 {
+                if rng(3) == 0 {
                     map.insert(k, v);
+                    want.insert(k, v);
+                } else if rng(2) == 0 {
+                    let (got, e) = map.entry(k);
+                    assert_eq!(got, want.get(&k).copied(), "search {search}, key {k}");
+                    map.set(e, v);
                     want.insert(k, v);
                 } else {
                     assert_eq!(map.get(k), want.get(&k).copied(), "search {search}, key {k}");

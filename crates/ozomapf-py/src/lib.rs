@@ -4,6 +4,12 @@
 
 use pyo3::prelude::*;
 
+/// The Rust side's allocator: mimalloc (Leijen, Zorn and de Moura 2019), whose per-thread free
+/// lists make the many small allocations of a solve cheaper than the system allocator does
+/// inside the Python process (measured: README, "Solver performance").
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 pub mod controlled;
 pub mod desync;
 pub mod errors;

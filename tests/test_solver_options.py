@@ -110,3 +110,31 @@ def test_the_python_api_takes_the_solver_options(semantics: str) -> None:
     )
     assert ozomapf.validate(inst, robust.plan, semantics=semantics, k_robust=1).ok
     assert robust.cost is not None and robust.cost >= best
+
+
+def test_solver_calls_reuse_one_worker_thread_unless_it_is_busy() -> None:
+    import threading
+
+    from ozomapf import _SolveWorker
+
+    first = _SolveWorker.run(threading.get_ident)
+    assert _SolveWorker.run(threading.get_ident) == first != threading.get_ident()
+    # A call that is still running (its caller gave up waiting, as on Ctrl-C) keeps its worker:
+    # a call meanwhile runs on another one instead of queueing behind it.
+    release, started = threading.Event(), threading.Event()
+
+    def stuck() -> int:
+        started.set()
+        release.wait(10)
+        return threading.get_ident()
+
+    caller = threading.Thread(target=lambda: _SolveWorker.run(stuck), daemon=True)
+    caller.start()
+    assert started.wait(10)
+    other = _SolveWorker.run(threading.get_ident)
+    assert other != first
+    release.set()
+    caller.join(10)
+    # Errors in the call reach the caller.
+    with pytest.raises(ZeroDivisionError):
+        _SolveWorker.run(lambda: 1 // 0)

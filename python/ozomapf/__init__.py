@@ -14,6 +14,7 @@ True
 from __future__ import annotations
 
 import os
+import queue
 import threading
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -222,6 +223,48 @@ def solve(
     return run_solver(call, instance, semantics, time_limit, named)
 
 
+class _SolveWorker:
+    """A daemon thread that runs solver calls one at a time and stays for the next: a new thread
+    per call costs the solve itself some 40 % on easy instances (a fresh stack and allocator
+    cache to fault in). A call its caller stopped waiting for (Ctrl-C) keeps its worker until it
+    ends; a call meanwhile gets a worker of its own."""
+
+    _idle: _SolveWorker | None = None
+    _lock = threading.Lock()
+
+    def __init__(self) -> None:
+        self._jobs: queue.SimpleQueue[Callable[[], None]] = queue.SimpleQueue()
+        threading.Thread(target=self._serve, name="ozomapf-solve", daemon=True).start()
+
+    def _serve(self) -> None:
+        while True:
+            self._jobs.get()()
+
+    @classmethod
+    def run(cls, call: Callable[[], _core.SolveOutcome]) -> _core.SolveOutcome:
+        with cls._lock:
+            worker, cls._idle = cls._idle or cls(), None
+        box: list[_core.SolveOutcome | BaseException] = []
+        done = threading.Event()
+
+        def job() -> None:
+            try:
+                box.append(call())
+            except BaseException as e:  # handed to the caller below
+                box.append(e)
+            with cls._lock:
+                cls._idle = cls._idle or worker
+            done.set()
+
+        worker._jobs.put(job)
+        while not done.wait(0.2):
+            pass
+        got = box[0]
+        if isinstance(got, BaseException):
+            raise got
+        return got
+
+
 def run_solver(
     call: Callable[[], _core.SolveOutcome],
     instance: Instance,
@@ -232,21 +275,7 @@ def run_solver(
     """Runs a solver call of the Rust core in a worker thread (so that Ctrl-C interrupts a long
     solve) and turns its outcome into a :class:`SolveResult`; ``objective`` names the cost that
     a time limit's lower bound bounds."""
-    box: list[_core.SolveOutcome | BaseException] = []
-
-    def work() -> None:
-        try:
-            box.append(call())
-        except BaseException as e:  # handed to the caller below
-            box.append(e)
-
-    worker = threading.Thread(target=work, name="ozomapf-solve", daemon=True)
-    worker.start()
-    while worker.is_alive():
-        worker.join(0.2)
-    got = box[0]
-    if isinstance(got, BaseException):
-        raise got
+    got = _SolveWorker.run(call)
     stats = dict(got.stats)
     if got.solved:
         return SolveResult(got.plan, got.cost, None, semantics, stats)

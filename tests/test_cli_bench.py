@@ -7,6 +7,7 @@ from __future__ import annotations
 import csv
 import textwrap
 from pathlib import Path
+from typing import Any
 
 import pytest
 from conftest import DATA, run_cli
@@ -62,7 +63,7 @@ def test_bench_rows_have_memory_and_the_solver(tmp_path: Path) -> None:
     out = tmp_path / "b.csv"
     r = run_cli(
         "bench", DATA / "empty-8-8.map", "--scen-dir", DATA, "--agents", "4,8", "--time-limit", 10,
-        "--suboptimality", "1.5", "--csv", out,
+        "--suboptimality", "1.5", "--csv", out, "--repeat-under", "0.02",
     )  # fmt: skip
     assert r.code == 0, r.err
     assert "2 of 2 solved" in r.out and "mem_mb" in r.out
@@ -79,7 +80,7 @@ def test_bench_makespan_and_k_robust_m2u(tmp_path: Path) -> None:
     out = tmp_path / "b.csv"
     r = run_cli(
         "bench", DATA / "empty-8-8.map", "--scen-dir", DATA, "--agents", "3,6", "--time-limit", 10,
-        "--semantics", "m2u", "--objective", "makespan", "--k-robust", "1", "--csv", out,
+        "--semantics", "m2u", "--objective", "makespan", "--k-robust", "1", "--csv", out, "--repeat-under", "1e-9",
     )  # fmt: skip
     assert r.code == 0, r.err
     rows = list(csv.DictReader(out.open()))
@@ -91,7 +92,7 @@ def test_bench_compare_pymapf_side_by_side(tmp_path: Path, fake_pymapf: Path) ->
     out = tmp_path / "b.csv"
     r = run_cli(
         "bench", DATA / "empty-8-8.map", "--scen-dir", DATA, "--agents", "2,4,6,8,10", "--time-limit", "0.5",
-        "--compare", "pymapf", "--csv", out,
+        "--compare", "pymapf", "--csv", out, "--repeat-under", "0.02",
     )  # fmt: skip
     assert r.code == 0, r.err
     rows = list(csv.DictReader(out.open()))
@@ -100,6 +101,9 @@ def test_bench_compare_pymapf_side_by_side(tmp_path: Path, fake_pymapf: Path) ->
     assert ours == [(k, "True") for k in ["2", "4", "6", "8", "10"]]
     # The stand-in fails from 5 agents on; after two failures it is not run any more.
     assert theirs == [("2", "True"), ("4", "True"), ("6", "False"), ("8", "False")]
+    # Quick solves are warmed up, then timed 11 times (the median is reported); failures once.
+    assert {row["runs"] for row in rows if row["success"] == "True"} == {"11"}
+    assert {row["runs"] for row in rows if row["success"] == "False"} == {"1"}
     assert "pymapf: 2 of 4 solved" in r.out
     assert "both solved 2: pymapf/ozomapf time ratio" in r.out
 
@@ -107,3 +111,34 @@ def test_bench_compare_pymapf_side_by_side(tmp_path: Path, fake_pymapf: Path) ->
 def test_bench_compare_needs_standard_soc(fake_pymapf: Path) -> None:
     r = run_cli("bench", DATA / "empty-8-8.map", "--scen-dir", DATA, "--compare", "pymapf", "--semantics", "m2u")
     assert r.code == 2 and "standard semantics" in r.err
+
+
+def test_median_time_warms_up_and_repeats_only_quick_solves() -> None:
+    from ozomapf.cli import bench
+
+    now = [0.0]  # a wall clock that advances by each solve's time plus 0.01 s of overhead
+    calls: list[float] = []
+
+    def solving(times: list[float]) -> Any:
+        it = iter(times)
+
+        def solve() -> float:
+            t = next(it)
+            now[0] += t + 0.01
+            calls.append(t)
+            return t
+
+        return solve
+
+    def clock() -> float:
+        return now[0]
+
+    # Warm-up for 0.5 s of wall time: 0.2 0.2 0.2 (0.63 s); timed while under 1 s: 0.3 0.1 0.5
+    # (0.93 s), 0.05 (0.99 s), 0.02 (1.02 s): the median of five.
+    got = bench.median_time(0.2, solving([0.2, 0.2, 0.2, 0.3, 0.1, 0.5, 0.05, 0.02, 9.0]), 1.0, clock)
+    assert got == (0.1, 5) and len(calls) == 8
+    # Quick solves: timed REPEATS times at most.
+    assert bench.median_time(1e-4, solving([1e-4] * 100), 1.0, clock) == (1e-4, bench.REPEATS)
+    calls.clear()
+    # A slow first solve is the answer, with no more solves.
+    assert bench.median_time(2.5, solving([]), 1.0, clock) == (2.5, 1) and not calls

@@ -4,6 +4,13 @@ Every instance runs in a child process of its own, so that its peak memory (the 
 ``ru_maxrss``: the whole process, Python interpreter included) is measured honestly and a solver
 that overruns its time limit can be killed. pymapf (``pip install pymapf==0.9.0``) runs on the
 same instances, with the same time limit, in the same kind of child process.
+
+Timing is the same for both solvers, in the manner of criterion: a solve that takes a second or
+more is timed once; a quicker one is first repeated untimed for half a second (a warm-up: the
+first solves in a fresh process also pay for faulting in code and heap, for caches and for the
+processor's clock to rise, which is most of a sub-millisecond solve), then timed again and again
+while the timed solves took under a second in all (up to 11), and the row reports the median
+(``runs`` says how many were timed).
 """
 
 from __future__ import annotations
@@ -50,6 +57,11 @@ SOLVERS: dict[str, tuple[str, bool, bool]] = {
     "cbs-wdg": ("wdg", True, True),
     "icbs": ("zero", False, False),
 }
+# A solve quicker than `repeat_under_s` (--repeat-under, default REPEAT_UNDER_S) is repeated
+# untimed for half that, then timed while the timed solves took less than it in all (up to
+# REPEATS), and the median reported.
+REPEAT_UNDER_S = 1.0
+REPEATS = 11
 # Extra seconds a child may take beyond the time limit (start-up, loading, validation) before it
 # is killed and counted as a failure.
 GRACE_S = 30.0
@@ -159,7 +171,9 @@ def register(subparsers: Any) -> None:
         help="run the solver on ladders of agent counts per map",
         description="For each map, solves its scenario's first K agents for each K of the ladder and reports "
         "success, time, sum-of-costs, the lower bound, nodes expanded and peak memory (each instance in a child "
-        "process of its own). A ladder stops after its second failure. With --compare pymapf, pymapf's CBS runs "
+        "process of its own; a quick solve is warmed up, then timed several times and the median reported: "
+        "--repeat-under). A ladder stops "
+        "after its second failure. With --compare pymapf, pymapf's CBS runs "
         "on the same instances with the same time limit. Progress goes to stderr, the table to stdout.",
         examples=EXAMPLES,
     )
@@ -182,6 +196,14 @@ def register(subparsers: Any) -> None:
         choices=["pymapf"],
         help="also run pymapf's CBS (pip install pymapf==0.9.0) on the same instances (standard, soc only)",
     )
+    p.add_argument(
+        "--repeat-under",
+        type=seconds,
+        default=REPEAT_UNDER_S,
+        metavar="S",
+        help="a solve quicker than S is warmed up for S/2, then timed up to 11 times within S and the median "
+        f"reported (default {REPEAT_UNDER_S:g}; a tiny S times every solve once)",
+    )
     p.add_argument("--csv", metavar="FILE", help="also write the rows as CSV")
     p.set_defaults(run=run)
 
@@ -199,6 +221,7 @@ class Row:
     nodes: int
     peak_rss_mb: float
     reason: str
+    runs: int
 
 
 def _scenarios(args: argparse.Namespace) -> list[str]:
@@ -223,21 +246,47 @@ def _peak_rss_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0  # kB on Linux
 
 
+def median_time(
+    first_s: float, again: Any, repeat_under_s: float = REPEAT_UNDER_S, clock: Any = time.perf_counter
+) -> tuple[float, int]:
+    """The time to report for a solve that took ``first_s``: itself if it took ``repeat_under_s``
+    or more; otherwise, after ``again()`` (a solve, returning its time) repeated untimed for half
+    of ``repeat_under_s`` on the wall ``clock``, the median of more timings from ``again()`` while
+    they took under ``repeat_under_s`` of wall time (up to ``REPEATS``). Returns the time and how
+    many timings it is of."""
+    if first_s >= repeat_under_s:
+        return first_s, 1
+    started = clock()
+    while clock() - started < repeat_under_s / 2:
+        again()
+    started, times = clock(), [again()]
+    while clock() - started < repeat_under_s and len(times) < REPEATS:
+        times.append(again())
+    return statistics.median(times), len(times)
+
+
 def _work_ozomapf(job: dict[str, Any]) -> dict[str, Any]:
     inst = ozomapf.load_instance(job["map"], scen=job["scen"], agents=job["agents"])
-    started = time.perf_counter()
-    r = solve_instance(
-        inst,
-        job["semantics"],
-        job["time_limit"],
-        solver=job["solver"],
-        suboptimality=job["suboptimality"],
-        objective=job["objective"],
-        k_robust=job["k_robust"],
-    )
-    wall = time.perf_counter() - started
+
+    def timed() -> tuple[ozomapf.SolveResult, float, float]:
+        started = time.perf_counter()
+        r = solve_instance(
+            inst,
+            job["semantics"],
+            job["time_limit"],
+            solver=job["solver"],
+            suboptimality=job["suboptimality"],
+            objective=job["objective"],
+            k_robust=job["k_robust"],
+        )
+        wall = time.perf_counter() - started
+        return r, float(r.stats.get("time_s", wall)), wall
+
+    r, first_s, wall = timed()
+    time_s, runs = median_time(first_s, lambda: timed()[1], job["repeat_under"])
     out: dict[str, Any] = {
-        "time_s": float(r.stats.get("time_s", wall)),
+        "time_s": time_s,
+        "runs": runs,
         "wall_s": wall,
         "nodes": int(r.stats.get("expanded", 0)),
         "lower_bound": r.lower_bound,
@@ -277,14 +326,20 @@ def _work_pymapf(job: dict[str, Any]) -> dict[str, Any]:
     # pymapf's cells are (row, column).
     agents = [pymapf.Agent(f"a{i + 1}", (sy, sx), (gy, gx)) for i, (sx, sy, gx, gy) in enumerate(pairs)]
     problem = pymapf.MAPFProblem(grid, agents)
-    solver = pymapf.ConflictBasedSearch(max_expansions=10**12, time_limit=job["time_limit"])
-    started = time.perf_counter()
-    sol = solver.solve(problem)
-    wall = time.perf_counter() - started
+
+    def timed() -> tuple[Any, float]:
+        solver = pymapf.ConflictBasedSearch(max_expansions=10**12, time_limit=job["time_limit"])
+        started = time.perf_counter()
+        sol = solver.solve(problem)
+        return sol, time.perf_counter() - started
+
+    sol, wall = timed()
     ok = sol is not None and wall <= job["time_limit"]
     soc = int(sol.sum_of_costs) if ok and sol is not None else None
+    time_s, runs = median_time(wall, lambda: timed()[1], job["repeat_under"]) if ok else (wall, 1)
     return {
-        "time_s": wall,
+        "time_s": time_s,
+        "runs": runs,
         "wall_s": wall,
         "nodes": 0,
         "lower_bound": 0,
@@ -337,6 +392,7 @@ def _row(map_name: str, k: int, solver: str, got: dict[str, Any]) -> Row:
         int(got.get("nodes", 0)),
         round(float(got.get("peak_rss_mb", 0.0)), 1),
         str(got.get("reason", "")),
+        int(got.get("runs", 1)),
     )
 
 
@@ -382,6 +438,7 @@ def run(args: argparse.Namespace) -> int:
                 "suboptimality": args.suboptimality,
                 "objective": args.objective,
                 "k_robust": args.k_robust,
+                "repeat_under": args.repeat_under,
             }
             solvers = [label] + (["pymapf"] if args.compare and failures["pymapf"] < 2 else [])
             for solver in solvers:
@@ -409,13 +466,13 @@ def run(args: argparse.Namespace) -> int:
 
 def _print_table(rows: list[Row], label: str) -> None:
     print(
-        f"{'map':24} {'agents':>6} {'solver':>16} {'success':>7} {'time_s':>8} {'soc':>7} {'lb':>7} {'nodes':>9} "
+        f"{'map':24} {'agents':>6} {'solver':>16} {'success':>7} {'time_s':>9} {'soc':>7} {'lb':>7} {'nodes':>9} "
         f"{'mem_mb':>7}"
     )
     for row in rows:
         soc_text = "-" if row.soc is None else str(row.soc)
         print(
-            f"{row.map:24} {row.agents:6} {row.solver:>16} {('yes' if row.success else 'no'):>7} {row.time_s:8.3f} "
+            f"{row.map:24} {row.agents:6} {row.solver:>16} {('yes' if row.success else 'no'):>7} {row.time_s:9.6f} "
             f"{soc_text:>7} {row.lower_bound:7} {row.nodes:9} {row.peak_rss_mb:7.1f}"
         )
     ours = [r for r in rows if r.solver == label]

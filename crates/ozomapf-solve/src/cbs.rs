@@ -47,6 +47,7 @@ use crate::avoidance::AvoidanceTable;
 use crate::conflicts::{Conflict, ConflictFinder};
 use crate::constraints::{Constraint, ConstraintTable};
 use crate::corridor::{ArrivalScratch, CorridorCache};
+use crate::ct::{self, PathLoc, ROOT};
 use crate::graph::Graph;
 use crate::hashing::FxHashMap;
 use crate::heuristics::Heuristics;
@@ -64,8 +65,6 @@ use std::time::Instant;
 mod symmetry;
 
 type Path = Rc<[VertexId]>;
-
-const ROOT: u32 = u32::MAX;
 
 /// Search-node budget of one minimum-vertex-cover computation.
 const MVC_BUDGET: u64 = 10_000;
@@ -212,8 +211,7 @@ struct CtNode {
     conflicts: Vec<Conflict>,
 }
 
-/// Where an agent's path lives: (node, index into its `paths`).
-type PathLoc = (u32, usize);
+ct::tree_node!(CtNode);
 
 /// How much a conflict's split raises the children's costs (Boyarski et al. 2015).
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -620,7 +618,7 @@ impl<'s, 'a> Cbs<'s, 'a> {
                 return Ended::TimeLimit;
             }
             let id = entry.id;
-            let locs = self.path_locs(id);
+            let locs = ct::path_locs(&self.tree, id, self.agents.len());
             let paths: Vec<Path> = locs.iter().map(|&(n, s)| self.tree[n as usize].paths[s].path.clone()).collect();
             let g = self.tree[id as usize].g;
             if self.tree[id as usize].conflicts.is_empty() {
@@ -788,16 +786,7 @@ impl<'s, 'a> Cbs<'s, 'a> {
         let mut base = Vec::with_capacity(2);
         for (agent, loc) in [(a, la), (b, lb)] {
             let mut cs = self.base[agent].clone();
-            let mut id = loc.0;
-            while id != ROOT {
-                let node = &self.tree[id as usize];
-                if let Some((x, c)) = node.constraint {
-                    if x == agent {
-                        cs.push(c);
-                    }
-                }
-                id = node.parent;
-            }
+            cs.extend(ct::constraints_on(&self.tree, loc.0, agent));
             base.push(cs);
         }
         let sum = cost_of(&paths[a]) + cost_of(&paths[b]);
@@ -826,39 +815,15 @@ impl<'s, 'a> Cbs<'s, 'a> {
         delta
     }
 
-    /// Where each agent's path of node `id` lives, in agent order.
-    fn path_locs(&self, mut id: u32) -> Vec<PathLoc> {
-        let k = self.agents.len();
-        let mut out: Vec<Option<PathLoc>> = vec![None; k];
-        let mut missing = k;
-        while id != ROOT && missing > 0 {
-            let node = &self.tree[id as usize];
-            for (slot, r) in node.paths.iter().enumerate() {
-                if out[r.agent].is_none() {
-                    out[r.agent] = Some((id, slot));
-                    missing -= 1;
-                }
-            }
-            id = node.parent;
-        }
-        out.into_iter().map(|l| l.unwrap_or((0, 0))).collect()
-    }
-
     /// Loads local agent `agent`'s constraints at node `id` (its base ones at `ROOT`) into
     /// `self.table`.
-    fn load_constraints(&mut self, mut id: u32, agent: usize) {
+    fn load_constraints(&mut self, id: u32, agent: usize) {
         self.table.reset(self.sh.goals[self.agents[agent]]);
         for &c in &self.base[agent] {
             self.table.add(c);
         }
-        while id != ROOT {
-            let node = &self.tree[id as usize];
-            if let Some((a, c)) = node.constraint {
-                if a == agent {
-                    self.table.add(c);
-                }
-            }
-            id = node.parent;
+        for c in ct::constraints_on(&self.tree, id, agent) {
+            self.table.add(c);
         }
     }
 

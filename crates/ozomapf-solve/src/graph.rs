@@ -24,6 +24,11 @@ impl Graph {
         Graph { first, nbrs }
     }
 
+    /// The adjacency arrays: the neighbours of `v` are `nbrs[first[v]..first[v + 1]]`.
+    pub fn into_csr(self) -> (Vec<u32>, Vec<VertexId>) {
+        (self.first, self.nbrs)
+    }
+
     /// Number of vertices (free or blocked tiles).
     pub fn num_vertices(&self) -> usize {
         self.first.len() - 1

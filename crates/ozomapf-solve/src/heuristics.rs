@@ -129,18 +129,15 @@ mod tests {
     use super::*;
     use crate::rotation::states::rotation_states;
     use ozomapf_core::{Cell, Grid};
+    use proptest::prelude::Rng;
+    use proptest::test_runner::{RngAlgorithm, TestRng};
 
     /// Whatever the guide and the order of the questions, the answers are the breadth-first
     /// distances (on the plain grid and on the rotation states, with walls and blocked tiles).
     #[test]
     fn answers_are_the_breadth_first_distances_in_any_order() {
-        let mut state = 0x853c_49e6_748f_ea9bu64;
-        let mut rng = |n: u64| {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            state % n
-        };
+        let mut source = TestRng::deterministic_rng(RngAlgorithm::ChaCha);
+        let mut rng = |n: u64| source.next_u64() % n;
         for case in 0..60 {
             let (w, h) = (1 + rng(9) as u32, 1 + rng(7) as u32);
             let mut grid = Grid::open(w, h);

@@ -26,6 +26,7 @@ pub mod cbs;
 pub mod conflicts;
 pub mod constraints;
 pub mod corridor;
+mod ct;
 pub mod eecbs;
 pub mod focal_low_level;
 pub mod graph;

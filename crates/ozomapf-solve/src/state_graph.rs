@@ -13,6 +13,7 @@
 //! Reasoning that relies on the geometry of grid paths (rectangle reasoning, Li et al. 2019,
 //! needs shortest paths to be Manhattan-optimal) asks [`StateGraph::is_grid`] first.
 
+use crate::graph::Graph;
 use ozomapf_core::{Grid, VertexId};
 use std::collections::VecDeque;
 
@@ -49,15 +50,16 @@ impl StateGraph {
     /// The plain grid: one state per vertex, the vertex's neighbours as successors (in
     /// [`ozomapf_core::Dir::ALL`] order).
     pub fn grid(grid: &Grid) -> StateGraph {
-        let n = grid.num_tiles();
-        let mut first = Vec::with_capacity(n + 1);
-        let mut succ = Vec::with_capacity(4 * n);
-        first.push(0);
-        for v in 0..n as VertexId {
-            succ.extend(grid.neighbours(v));
-            first.push(succ.len() as u32);
+        let (first, succ) = Graph::new(grid).into_csr();
+        StateGraph {
+            shift: 0,
+            num_vertices: grid.num_tiles(),
+            width: grid.width(),
+            first,
+            succ,
+            pred: None,
+            plain_grid: true,
         }
-        StateGraph { shift: 0, num_vertices: n, width: grid.width(), first, succ, pred: None, plain_grid: true }
     }
 
     /// A graph of `num_vertices << shift` states with these successor lists (one per state, in

@@ -145,17 +145,14 @@ impl VisitedMap {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::Rng;
+    use proptest::test_runner::{RngAlgorithm, TestRng};
     use std::collections::HashMap;
 
     #[test]
     fn behaves_as_a_map_that_is_emptied_between_searches() {
-        let mut state = 0x9e37_79b9u64;
-        let mut rng = |n: u64| {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            state % n
-        };
+        let mut source = TestRng::deterministic_rng(RngAlgorithm::ChaCha);
+        let mut rng = |n: u64| source.next_u64() % n;
         let mut map = VisitedMap::default();
         for search in 0..50 {
             map.clear();

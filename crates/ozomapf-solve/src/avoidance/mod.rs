@@ -181,6 +181,8 @@ impl AvoidanceTable {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use proptest::prelude::Rng;
+    use proptest::test_runner::{RngAlgorithm, TestRng};
 
     /// The table's answer from its definition: each other path `q` (extended by waiting at its
     /// end) is at `q(t)`; the step `u -> v` at `t` counts the agents at `v` at `t`, plus (standard)
@@ -203,13 +205,8 @@ mod tests {
 
     #[test]
     fn agrees_with_its_definition_through_adds_and_removes() {
-        let mut state = 0x2545_f491_4f6c_dd1du64;
-        let mut rng = |n: u64| {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            state % n
-        };
+        let mut source = TestRng::deterministic_rng(RngAlgorithm::ChaCha);
+        let mut rng = |n: u64| source.next_u64() % n;
         const N: usize = 6;
         let mut densified = 0;
         for case in 0..600 {

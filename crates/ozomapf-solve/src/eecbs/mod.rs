@@ -42,6 +42,7 @@ use crate::avoidance::AvoidanceTable;
 use crate::cbs::CbsConfig;
 use crate::conflicts::{Conflict, ConflictFinder};
 use crate::constraints::{Constraint, ConstraintTable};
+use crate::ct::{self, PathLoc, ROOT};
 use crate::focal_low_level::{FocalLowLevel, FocalQuery, FocalSearch};
 use crate::graph::Graph;
 use crate::heuristics::Heuristics;
@@ -58,8 +59,6 @@ use std::time::Instant;
 pub use lists::Selected;
 
 type Path = Rc<[VertexId]>;
-
-const ROOT: u32 = u32::MAX;
 
 /// The smallest denominator 1 - (mean distance error) of the learnt per-conflict cost: when
 /// resolving a conflict does not, on average, remove one, the estimate saturates instead of
@@ -97,6 +96,8 @@ struct CtNode {
     conflicts: Vec<Conflict>,
 }
 
+ct::tree_node!(CtNode);
+
 /// How much a conflict's split is known to raise the children's costs (Boyarski et al. 2015).
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 enum Cardinality {
@@ -133,9 +134,6 @@ fn cg(conflicts: &[Conflict], classes: &[Cardinality]) -> u64 {
     }
     min_vertex_cover(agents.len(), &edges, MVC_BUDGET)
 }
-
-/// Where an agent's path lives: (node, index into its `paths`).
-type PathLoc = (u32, usize);
 
 enum Ended {
     Solved { paths: Vec<Path> },
@@ -411,7 +409,7 @@ impl Eecbs<'_> {
                 return Ended::TimeLimit;
             }
             let id = entry.id;
-            let locs = self.path_locs(id);
+            let locs = ct::path_locs(&self.tree, id, self.instance.agents.len());
             let paths: Vec<Path> = locs.iter().map(|&(n, s)| self.tree[n as usize].paths[s].path.clone()).collect();
             if self.tree[id as usize].conflicts.is_empty() {
                 debug_assert!(entry.cost <= within(self.stats.lower_bound, self.w));
@@ -563,35 +561,11 @@ impl Eecbs<'_> {
         }
     }
 
-    /// Where each agent's path of node `id` lives, in agent order.
-    fn path_locs(&self, mut id: u32) -> Vec<PathLoc> {
-        let k = self.instance.agents.len();
-        let mut out: Vec<Option<PathLoc>> = vec![None; k];
-        let mut missing = k;
-        while id != ROOT && missing > 0 {
-            let node = &self.tree[id as usize];
-            for (slot, r) in node.paths.iter().enumerate() {
-                if out[r.agent].is_none() {
-                    out[r.agent] = Some((id, slot));
-                    missing -= 1;
-                }
-            }
-            id = node.parent;
-        }
-        out.into_iter().map(|l| l.unwrap_or((0, 0))).collect()
-    }
-
     /// Loads agent `agent`'s constraints at node `id` (none at `ROOT`) into `self.table`.
-    fn load_constraints(&mut self, mut id: u32, agent: usize) {
+    fn load_constraints(&mut self, id: u32, agent: usize) {
         self.table.reset(self.goals[agent]);
-        while id != ROOT {
-            let node = &self.tree[id as usize];
-            if let Some((a, c)) = node.constraint {
-                if a == agent {
-                    self.table.add(c);
-                }
-            }
-            id = node.parent;
+        for c in ct::constraints_on(&self.tree, id, agent) {
+            self.table.add(c);
         }
     }
 }

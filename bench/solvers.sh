@@ -16,14 +16,14 @@
 set -euo pipefail
 here="$(cd "$(dirname "$0")/.." && pwd)"
 data="${MOVINGAI:-$here/../shared/benchmarks/movingai}"
-out="${1:-bench/results}"
-mkdir -p "$out"
+mkdir -p "${1:-$here/bench/results}"
+out="$(cd "${1:-$here/bench/results}" && pwd)"
 cd "$data"
 run() {
   local name=$1
   shift
-  echo "== $name: ozomapf bench $*" | tee "$here/$out/$name.log" >&2
-  ozomapf bench "$@" --csv "$here/$out/$name.csv" | tee -a "$here/$out/$name.log"
+  echo "== $name: ozomapf bench $*" | tee "$out/$name.log" >&2
+  ozomapf bench "$@" --csv "$out/$name.csv" | tee -a "$out/$name.log"
 }
 compare=()
 if python -c "import pymapf" 2>/dev/null; then

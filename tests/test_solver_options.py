@@ -135,6 +135,13 @@ def test_solver_calls_reuse_one_worker_thread_unless_it_is_busy() -> None:
     assert other != first
     release.set()
     caller.join(10)
+    # Of the two workers the one that ended first stays idle; the other stops when its call ends
+    # (no thread is left behind per burst of concurrent calls).
+    assert _SolveWorker._idle is not None and _SolveWorker._idle.thread.ident == other
+    for t in [t for t in threading.enumerate() if t.ident == first]:  # if it has not ended yet
+        t.join(10)
+        assert not t.is_alive()
+    assert sum(t.name == "ozomapf-solve" for t in threading.enumerate()) == 1
     # Errors in the call reach the caller.
     with pytest.raises(ZeroDivisionError):
         _SolveWorker.run(lambda: 1 // 0)

@@ -227,18 +227,20 @@ class _SolveWorker:
     """A daemon thread that runs solver calls one at a time and stays for the next: a new thread
     per call costs the solve itself some 40 % on easy instances (a fresh stack and allocator
     cache to fault in). A call its caller stopped waiting for (Ctrl-C) keeps its worker until it
-    ends; a call meanwhile gets a worker of its own."""
+    ends; a call meanwhile gets a worker of its own. One idle worker is kept; a worker that
+    finds another already idle when its call ends stops."""
 
     _idle: _SolveWorker | None = None
     _lock = threading.Lock()
 
     def __init__(self) -> None:
-        self._jobs: queue.SimpleQueue[Callable[[], None]] = queue.SimpleQueue()
-        threading.Thread(target=self._serve, name="ozomapf-solve", daemon=True).start()
+        self._jobs: queue.SimpleQueue[Callable[[], bool]] = queue.SimpleQueue()
+        self.thread = threading.Thread(target=self._serve, name="ozomapf-solve", daemon=True)
+        self.thread.start()
 
     def _serve(self) -> None:
-        while True:
-            self._jobs.get()()
+        while self._jobs.get()():  # a job answers whether this worker stays
+            pass
 
     @classmethod
     def run(cls, call: Callable[[], _core.SolveOutcome]) -> _core.SolveOutcome:
@@ -247,14 +249,17 @@ class _SolveWorker:
         box: list[_core.SolveOutcome | BaseException] = []
         done = threading.Event()
 
-        def job() -> None:
+        def job() -> bool:
             try:
                 box.append(call())
             except BaseException as e:  # handed to the caller below
                 box.append(e)
             with cls._lock:
-                cls._idle = cls._idle or worker
+                stays = cls._idle is None
+                if stays:
+                    cls._idle = worker
             done.set()
+            return stays
 
         worker._jobs.put(job)
         while not done.wait(0.2):

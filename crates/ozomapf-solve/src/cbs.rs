@@ -91,7 +91,7 @@ struct Shared<'a> {
 
 impl Shared<'_> {
     fn graph(&self) -> &Graph {
-        self.graph.get_or_init(|| Graph::new(&self.instance.grid))
+        self.graph.get_or_init(|| self.states.tile_graph().unwrap_or_else(|| Graph::new(&self.instance.grid)))
     }
 
     fn timed_out(&self) -> bool {

@@ -24,6 +24,11 @@ impl Graph {
         Graph { first, nbrs }
     }
 
+    /// The graph with these adjacency arrays (as [`Graph::into_csr`] gives them).
+    pub(crate) fn from_csr(first: Vec<u32>, nbrs: Vec<VertexId>) -> Graph {
+        Graph { first, nbrs }
+    }
+
     /// The adjacency arrays: the neighbours of `v` are `nbrs[first[v]..first[v + 1]]`.
     pub fn into_csr(self) -> (Vec<u32>, Vec<VertexId>) {
         (self.first, self.nbrs)

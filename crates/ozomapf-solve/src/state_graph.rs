@@ -79,6 +79,11 @@ impl StateGraph {
         StateGraph { shift, num_vertices, width, first, succ, pred, plain_grid: false }
     }
 
+    /// The tile graph, when this is the plain grid (the same adjacency, copied).
+    pub fn tile_graph(&self) -> Option<Graph> {
+        self.plain_grid.then(|| Graph::from_csr(self.first.clone(), self.succ.clone()))
+    }
+
     /// True for the plain grid (state = vertex, moves to the four neighbours): reasoning that
     /// relies on grid geometry (rectangle reasoning) is sound only then.
     pub fn is_grid(&self) -> bool {
@@ -189,6 +194,7 @@ mod tests {
             assert_eq!(states.vertex_of(v), v);
             assert_eq!(states.successors(v), tiles.neighbours(v));
             assert_eq!(states.distances_to(v), tiles.distances_from(v));
+            assert_eq!(states.tile_graph().expect("plain grid").neighbours(v), tiles.neighbours(v));
         }
     }
 
@@ -196,7 +202,7 @@ mod tests {
     fn backward_distances_follow_directed_successors() {
         // Two vertices, two states each: 0 -> 1 -> 2 -> 3 (a one-way chain), nothing back.
         let g = StateGraph::from_successors(2, 2, 1, vec![vec![1], vec![2], vec![3], vec![]]);
-        assert!(!g.is_grid());
+        assert!(!g.is_grid() && g.tile_graph().is_none());
         assert_eq!(g.vertex_of(3), 1);
         assert_eq!(g.distances_to(1), vec![2, 1, 0, 0]);
         assert_eq!(g.distances_to(0), vec![0, 0, u32::MAX, u32::MAX]);

@@ -1,5 +1,5 @@
 //! Errors of input that cannot be read: they name the file, the line where there is one, and
-//! the problem. A plan that can be read but is not valid is not an error: see [`crate::validate`].
+//! the problem. A plan that can be read but is not valid is not an error: see [`crate::validate()`].
 
 use std::fmt;
 

@@ -126,7 +126,8 @@ pub struct CbsConfig {
     /// Corridor reasoning (see [`crate::corridor`]): sound in both semantics.
     pub corridors: bool,
     /// The suboptimality bound w >= 1: 1 is optimal CBS; above, the high level is a focal search
-    /// (see [`crate::open`]) and the plan costs at most w times the lower bound it reports.
+    /// (`open.rs`; for the sum of costs EECBS, [`crate::eecbs`]) and the plan costs at most w
+    /// times the lower bound it reports.
     pub suboptimality: f64,
     /// What is minimised: the sum of costs or the makespan.
     pub objective: Objective,

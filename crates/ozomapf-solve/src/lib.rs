@@ -14,7 +14,8 @@
 //! [`conflicts`] (detection and sound splits), [`m2u_split`] (the range split of m2u's
 //! enter-occupied conflict), [`rectangle`] and [`corridor`] (symmetry reasoning), [`state_graph`]
 //! (the motion model: plain grid or (tile, heading) states), [`low_level`] (space-time A* over
-//! states), [`heuristics`] (BFS distances), [`avoidance`] (conflict-avoidance table), [`mdd`]
+//! states), `visited.rs` (its table of visited nodes), [`heuristics`] (exact distances, found as
+//! asked for), [`avoidance`] (conflict-avoidance table), `ct.rs` (constraint-tree walks), [`mdd`]
 //! (MDDs for ICBS), [`vertex_cover`] (CG/WDG covers), [`smoothing`] (plan smoothing), [`cbs`]
 //! (the high level, one for every motion model), [`eecbs`] and [`focal_low_level`] (the
 //! bounded-suboptimal solver), [`rotation`] (rotation-aware planning with the CBS),
@@ -54,7 +55,7 @@ use ozomapf_core::Instance;
 /// Returns [`SolveOutcome::Solved`] with a plan whose paths are in instance order, named after
 /// the agents, trailing goal waits trimmed, with semantics, objective `soc`, stated cost and
 /// makespan and solver info (`cbs`, statistics) set; or [`SolveOutcome::NoPlan`]:
-/// [`NoPlanReason::Infeasible`] when an agent cannot reach its goal at all (found by BFS before
+/// [`NoPlanReason::Infeasible`] when an agent cannot reach its goal at all (found by a search before
 /// any search; also for an instance that is not well formed, or in the rare case that the
 /// constraint tree is exhausted), [`NoPlanReason::TimeLimit`] with the best lower bound when
 /// `opts.time_limit` runs out. An instance that has no plan although every agent can reach its

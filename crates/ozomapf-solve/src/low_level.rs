@@ -12,7 +12,7 @@
 //! maximum is consistent. The goal test respects constraints on the goal at later times: the
 //! agent may stop at its goal at `t` only if no constraint forbids it being there at any time
 //! from `t` on, and only on a fresh arrival (not after waiting or turning there): a state at the goal
-//! reached from the goal vertex is kept apart (its own slot per goal state in the dense table),
+//! reached from the goal vertex is kept apart (its own key per goal state in the visited table),
 //! so that a `FinishAfter` constraint of target reasoning cannot be met by an agent that sat on
 //! its goal since before the constrained time.
 //!

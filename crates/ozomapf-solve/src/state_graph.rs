@@ -155,7 +155,8 @@ impl StateGraph {
 
     /// Exact distances (steps) from every state to vertex `goal` (in any of its states),
     /// `u32::MAX` where it cannot be reached: a backward breadth-first search from the goal's
-    /// states.
+    /// states (the reference the solvers' lazily found distances, [`crate::heuristics`], are
+    /// tested against).
     pub fn distances_to(&self, goal: VertexId) -> Vec<u32> {
         let mut dist = vec![u32::MAX; self.num_states()];
         let mut queue = VecDeque::new();

@@ -4,7 +4,7 @@
 //!
 //! Instances: the native TOML format ([`native`]), the prototype's `.ozomap` / boOX `.mpf`
 //! ([`ozomap`]), MovingAI `.map` + `.scen` ([`movingai`]), and the built-in instances
-//! ([`builtin`]). Plans: ozomapf's versioned JSON ([`plan_json`], which embeds the instance),
+//! ([`builtin`](mod@builtin)). Plans: ozomapf's versioned JSON ([`plan_json`], which embeds the instance),
 //! `lacam`, `cbsh` and `boox` ([`lacam`], [`cbsh`], [`boox`]), detected from the content
 //! ([`detect`]).
 

@@ -3,7 +3,7 @@
 //! (Sharon et al. 2015, section 4.3; it changes which optimal path is found, never its cost).
 //!
 //! The table stores the paths' stays per vertex (a stay: an interval of time at a vertex, and
-//! where the path came from), sparse or dense as pays ([`cells`]). Every entry can be undone
+//! where the path came from), sparse or dense as pays (`avoidance/cells.rs`). Every entry can be undone
 //! ([`AvoidanceTable::remove_path`]), so CBS keeps one table and swaps in and out only the paths
 //! in which consecutive nodes differ.
 

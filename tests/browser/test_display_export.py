@@ -187,3 +187,22 @@ def test_the_served_page_plays_the_servers_show_and_obeys_the_remote(chromium_br
             page.wait_for_function("() => window.ozomapf.state().phase === 'ready'")
         finally:
             page.close()
+
+
+def test_the_status_line_counts_tight_uturn_warnings(chromium_browser: Browser, tmp_path: Path) -> None:
+    # A plan from elsewhere with the twin's counterexample: a1 turns back twice in a row.
+    inst = ozomapf.Instance(4, 2, [("a1", (0, 0), (2, 0)), ("a2", (3, 1), (3, 0))], title="tight")
+    plan = ozomapf.Plan([[(0, 0), (1, 0), (0, 0), (1, 0), (1, 0), (2, 0)], [(3, 1), (3, 0)]])
+    assert ozomapf.validate(inst, plan).ok
+    plan_file, out = tmp_path / "tight.json", tmp_path / "tight.html"
+    plan_file.write_text(ozomapf.write_plan(plan, inst), encoding="utf-8")
+    r = ozomapf_cli("export-show", plan_file, "-o", out)
+    assert r.returncode == 0, r.stderr
+    page = chromium_browser.new_page(viewport={"width": 900, "height": 600})
+    try:
+        page.goto(out.as_uri())
+        page.wait_for_function("document.body.dataset.ready === '1'")
+        note = page.inner_text("#plan-note")
+        assert "1 tight U-turn warning(s)" in note and "clearance" not in note, note
+    finally:
+        page.close()

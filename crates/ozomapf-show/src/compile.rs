@@ -7,6 +7,7 @@ use crate::map;
 use crate::profile::Profile;
 use crate::segment;
 use crate::show::*;
+use crate::tight_uturns;
 use crate::timing;
 use ozomapf_core::validate::bind_paths;
 use ozomapf_core::{validate, Cell, Instance, Plan, Semantics, Violation};
@@ -87,6 +88,8 @@ pub fn compile_with(
         .map(|((a, cells), g)| Mover { name: &a.name, cells, geometry: g, p: &a.keyframes.p })
         .collect();
     let clearance = clearance::check(&movers, profile.robot.radius_mm, tile, step, profile.robot.clearance_dt_s);
+    let names: Vec<&str> = agents.iter().map(|a| a.name.as_str()).collect();
+    let tight_uturns = tight_uturns::check(&names, &paths, step);
 
     let (w_mm, h_mm) = (instance.grid.width() as f64 * tile, instance.grid.height() as f64 * tile);
     let start = &profile.start;
@@ -126,6 +129,7 @@ pub fn compile_with(
         map: map::build(instance, &geometries, profile),
         agents,
         clearance,
+        tight_uturns,
     })
 }
 

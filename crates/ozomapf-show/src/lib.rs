@@ -31,6 +31,7 @@ pub mod pwl;
 pub mod sample;
 pub mod segment;
 pub mod show;
+pub mod tight_uturns;
 pub mod timing;
 
 #[cfg(test)]
@@ -44,3 +45,4 @@ pub use profile::{Profile, Rgb, WaitTurn, PRESETS};
 pub use sample::{sample, Frame, Phase};
 pub use segment::Band;
 pub use show::{Show, SCHEMA};
+pub use tight_uturns::TightUturnWarning;

@@ -6,6 +6,7 @@ use crate::map::MapGeometry;
 use crate::primitive::{Point, Primitive};
 use crate::profile::{Profile, Rgb};
 use crate::segment::{Bar, SegmentKeyframes, UturnCode};
+use crate::tight_uturns::TightUturnWarning;
 use ozomapf_core::{Cell, Semantics};
 use serde::{Deserialize, Serialize};
 
@@ -134,4 +135,7 @@ pub struct Show {
     pub map: MapGeometry,
     pub agents: Vec<AgentShow>,
     pub clearance: Vec<ClearanceWarning>,
+    /// Agents that turn back twice in a row (absent in shows written before it: none).
+    #[serde(default)]
+    pub tight_uturns: Vec<TightUturnWarning>,
 }

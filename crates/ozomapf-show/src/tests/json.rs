@@ -55,3 +55,18 @@ fn frame_json_has_the_documented_fields() {
         assert!(piece.get(key).is_some(), "{key}");
     }
 }
+
+#[test]
+fn tight_uturns_are_in_the_show_and_shows_without_them_still_read() {
+    // The twin's counterexample on a 4 x 2 grid: (0,0) (1,0) (0,0) (1,0), two U-turns in a row.
+    let s = show(4, 2, &[&[(0, 0), (1, 0), (0, 0), (1, 0), (1, 0), (2, 0)], &[(3, 1), (3, 1)]]);
+    let w: Vec<(&str, usize)> = s.tight_uturns.iter().map(|w| (w.agent.as_str(), w.t)).collect();
+    assert_eq!(w, vec![("a1", 1)]);
+    let mut v: serde_json::Value = serde_json::from_str(&s.to_json()).unwrap();
+    assert_eq!(v["tight_uturns"][0]["tile"], serde_json::json!([1, 0]));
+    // A show written before the field was added reads as one without warnings.
+    v.as_object_mut().unwrap().remove("tight_uturns");
+    let old = Show::from_json(&v.to_string(), "old.json").unwrap();
+    assert!(old.tight_uturns.is_empty());
+    assert!(show(3, 2, &[&[(0, 0), (1, 0), (0, 0), (0, 0), (1, 0)]]).tight_uturns.is_empty());
+}

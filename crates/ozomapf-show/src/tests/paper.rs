@@ -27,6 +27,7 @@ fn paper_maps_compile_without_clearance_warnings() {
         let show = compile(&instance, &plan, &Profile::default()).unwrap();
         assert_eq!(show.plan.semantics, semantics);
         assert!(show.clearance.is_empty(), "{name} {semantics}: {:?}", show.clearance);
+        assert!(show.tight_uturns.is_empty(), "{name} {semantics}: {:?}", show.tight_uturns);
         let end = sample(&show, show.timeline.t_end_s);
         for (a, f) in show.agents.iter().zip(&end.agents) {
             let g = crate::geometry::centre(a.goal, 52.0);

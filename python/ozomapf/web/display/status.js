@@ -14,9 +14,10 @@ export function createStatus({ show, onRotate }) {
   $("title").textContent = plan.title || "ozomapf";
   document.title = `${plan.title || "show"} · ozomapf display`;
   const clearance = show.clearance?.length ? ` · ${show.clearance.length} clearance warning(s)` : "";
+  const tight = show.tight_uturns?.length ? ` · ${show.tight_uturns.length} tight U-turn warning(s)` : "";
   $("plan-note").textContent =
     `${show.agents.length} robots · ${plan.semantics ?? ""} · makespan ${plan.makespan ?? "–"} · ` +
-    `sum of costs ${plan.sum_of_costs ?? "–"} · ${fmt(show.timeline.t_end_s)} s${clearance}`;
+    `sum of costs ${plan.sum_of_costs ?? "–"} · ${fmt(show.timeline.t_end_s)} s${clearance}${tight}`;
 
   const conflicts = show.conflicts ?? [];
   if (plan.valid === false || conflicts.length > 0) {

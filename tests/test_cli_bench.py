@@ -92,7 +92,7 @@ def test_bench_compare_pymapf_side_by_side(tmp_path: Path, fake_pymapf: Path) ->
     out = tmp_path / "b.csv"
     r = run_cli(
         "bench", DATA / "empty-8-8.map", "--scen-dir", DATA, "--agents", "2,4,6,8,10", "--time-limit", "0.5",
-        "--compare", "pymapf", "--csv", out, "--repeat-under", "0.02",
+        "--compare", "pymapf", "--csv", out, "--repeat-under", "0.2",
     )  # fmt: skip
     assert r.code == 0, r.err
     rows = list(csv.DictReader(out.open()))
@@ -101,8 +101,10 @@ def test_bench_compare_pymapf_side_by_side(tmp_path: Path, fake_pymapf: Path) ->
     assert ours == [(k, "True") for k in ["2", "4", "6", "8", "10"]]
     # The stand-in fails from 5 agents on; after two failures it is not run any more.
     assert theirs == [("2", "True"), ("4", "True"), ("6", "False"), ("8", "False")]
-    # Quick solves are warmed up, then timed 11 times (the median is reported); failures once.
-    assert {row["runs"] for row in rows if row["success"] == "True"} == {"11"}
+    # Quick solves are warmed up, then timed up to 11 times (the median is reported), failures
+    # once (how many fit in the time is the machine's business; median_time's own test counts).
+    quick = [int(row["runs"]) for row in rows if row["success"] == "True"]
+    assert all(1 <= n <= 11 for n in quick) and max(quick) > 1, quick
     assert {row["runs"] for row in rows if row["success"] == "False"} == {"1"}
     assert "pymapf: 2 of 4 solved" in r.out
     assert "both solved 2: pymapf/ozomapf time ratio" in r.out

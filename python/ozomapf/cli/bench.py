@@ -172,8 +172,7 @@ def register(subparsers: Any) -> None:
         description="For each map, solves its scenario's first K agents for each K of the ladder and reports "
         "success, time, sum-of-costs, the lower bound, nodes expanded and peak memory (each instance in a child "
         "process of its own; a quick solve is warmed up, then timed several times and the median reported: "
-        "--repeat-under). A ladder stops "
-        "after its second failure. With --compare pymapf, pymapf's CBS runs "
+        "--repeat-under). A ladder stops after its second failure. With --compare pymapf, pymapf's CBS runs "
         "on the same instances with the same time limit. Progress goes to stderr, the table to stdout.",
         examples=EXAMPLES,
     )

@@ -3,9 +3,9 @@
 //! (Sharon et al. 2015, section 4.3; it changes which optimal path is found, never its cost).
 //!
 //! The table stores the paths' stays per vertex (a stay: an interval of time at a vertex, and
-//! where the path came from), sparse or dense as pays (`avoidance/cells.rs`). Every entry can be undone
-//! ([`AvoidanceTable::remove_path`]), so CBS keeps one table and swaps in and out only the paths
-//! in which consecutive nodes differ.
+//! where the path came from), sparse or dense as pays (`avoidance/cells.rs`). Every entry can be
+//! undone ([`AvoidanceTable::remove_path`]), so CBS keeps one table and swaps in and out only the
+//! paths in which consecutive nodes differ.
 
 mod cells;
 
@@ -75,11 +75,16 @@ impl AvoidanceTable {
         if self.held.len() <= agent {
             self.held.resize(agent + 1, None);
         }
+        self.release(agent);
+        self.add_path(path);
+        self.held[agent] = Some(path.clone());
+    }
+
+    /// Takes out the path held for `agent`, if any.
+    fn release(&mut self, agent: usize) {
         if let Some(old) = self.held[agent].take() {
             self.remove_path(&old);
         }
-        self.add_path(path);
-        self.held[agent] = Some(path.clone());
     }
 
     /// Makes the table hold `paths[j]` for every agent `j` but `except`, changing only the
@@ -102,11 +107,7 @@ impl AvoidanceTable {
             }
             match want {
                 Some(w) => self.hold_path(j, w),
-                None => {
-                    if let Some(old) = self.held[j].take() {
-                        self.remove_path(&old);
-                    }
-                }
+                None => self.release(j),
             }
         }
     }

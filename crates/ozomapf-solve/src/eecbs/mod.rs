@@ -196,11 +196,11 @@ pub fn solve(instance: &Instance, opts: &SolveOptions, config: &CbsConfig) -> So
         };
     }
     let grid = &instance.grid;
-    let graph = Graph::new(grid);
     let vertex = |c| grid.vertex(c).unwrap_or(0); // check() put every start and goal on the grid
     let starts: Vec<VertexId> = instance.agents.iter().map(|a| vertex(a.start)).collect();
     let goals: Vec<VertexId> = instance.agents.iter().map(|a| vertex(a.goal)).collect();
     let states = StateGraph::grid(grid);
+    let graph = states.tile_graph().expect("the plain grid is its own tile graph");
     let heur = Heuristics::new(&states, &goals, &starts);
     let mut sic = 0u64;
     for (i, a) in instance.agents.iter().enumerate() {

@@ -17,7 +17,7 @@
 //! goal = [0, 1]
 //! ```
 
-use super::text::{check_size, checked, file_stem, is_about_start, line_of_offset};
+use super::text::{check_size, checked, file_stem, is_about_start, line_of_offset, LineIndex};
 use crate::error::InputError;
 use crate::grid::{Cell, Grid};
 use crate::instance::{Agent, Instance};
@@ -72,9 +72,11 @@ pub fn read(text: &str, source: &str) -> Result<Instance, InputError> {
         let line = e.span().map(|s| line_of_offset(text, s.start));
         InputError::new(source, line, e.message().trim().to_string())
     })?;
+    let index = LineIndex::new(text);
+    let line_of = |offset: usize| index.line(offset);
     let map_span = file.map.span();
     let (first_line, multiline) = map_rows_origin(text, &map_span);
-    let map_line = line_of_offset(text, map_span.start);
+    let map_line = line_of(map_span.start);
     let row_line = |i: usize| if multiline { first_line + i } else { map_line };
 
     // Rows: blank lines before the first and after the last row are ignored.
@@ -134,7 +136,7 @@ pub fn read(text: &str, source: &str) -> Result<Instance, InputError> {
     }
 
     for wall in &file.walls {
-        let line = line_of_offset(text, wall.span().start);
+        let line = line_of(wall.span().start);
         let [a, b] = *wall.get_ref();
         let (a, b) = (cell(source, line, "wall end", a)?, cell(source, line, "wall end", b)?);
         for c in [a, b] {
@@ -158,10 +160,10 @@ pub fn read(text: &str, source: &str) -> Result<Instance, InputError> {
     let mut agents = Vec::with_capacity(file.agents.len());
     let mut lines = Vec::with_capacity(file.agents.len());
     for (i, a) in file.agents.iter().enumerate() {
-        let (sl, gl) = (line_of_offset(text, a.start.span().start), line_of_offset(text, a.goal.span().start));
+        let (sl, gl) = (line_of(a.start.span().start), line_of(a.goal.span().start));
         let name = match &a.name {
             Some(n) if n.get_ref().trim().is_empty() => {
-                return Err(InputError::at(source, line_of_offset(text, n.span().start), "an agent's name is empty"))
+                return Err(InputError::at(source, line_of(n.span().start), "an agent's name is empty"))
             }
             Some(n) => n.get_ref().clone(),
             None => Instance::default_agent_name(i),
@@ -169,7 +171,7 @@ pub fn read(text: &str, source: &str) -> Result<Instance, InputError> {
         let start = cell(source, sl, "start", *a.start.get_ref())?;
         let goal = cell(source, gl, "goal", *a.goal.get_ref())?;
         agents.push(Agent { name, start, goal });
-        let name_line = a.name.as_ref().map(|n| line_of_offset(text, n.span().start)).unwrap_or(sl);
+        let name_line = a.name.as_ref().map(|n| line_of(n.span().start)).unwrap_or(sl);
         lines.push((sl, gl, name_line));
     }
     let title = file.title.unwrap_or_else(|| file_stem(source).to_string());

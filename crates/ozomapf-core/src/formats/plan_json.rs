@@ -21,7 +21,7 @@
 //! still written as `ozomapf.plan/1`. Both major versions are read; a document whose `schema`
 //! has another major version is refused with a clear error.
 
-use super::text::{check_size, checked, line_of_offset};
+use super::text::{check_size, checked, line_of_offset, LineIndex};
 use crate::error::InputError;
 use crate::grid::{Cell, Dir, Grid};
 use crate::instance::{Agent, Instance};
@@ -225,8 +225,8 @@ pub fn read(text: &str, source: &str) -> Result<(Plan, Instance), InputError> {
         (with_headings > 0).then(|| doc.agents.iter().map(|p| p.headings.clone().unwrap_or_default()).collect());
     // The line of instance agent i: the i-th "start" key after "instance".
     let inst_at = text.find("\"instance\"").unwrap_or(0);
-    let starts: Vec<usize> =
-        text[inst_at..].match_indices("\"start\"").map(|(o, _)| line_of_offset(text, inst_at + o)).collect();
+    let index = LineIndex::new(text);
+    let starts: Vec<usize> = text[inst_at..].match_indices("\"start\"").map(|(o, _)| index.line(inst_at + o)).collect();
     let instance = to_instance(doc.instance, source, |i| starts.get(i).copied())?;
     let plan = Plan {
         paths: doc.agents.into_iter().map(|p| AgentPath { name: p.name, cells: p.path }).collect(),

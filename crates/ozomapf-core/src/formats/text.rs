@@ -13,10 +13,29 @@ pub(crate) fn numbered_lines(text: &str) -> impl Iterator<Item = (usize, &str)> 
     text.lines().enumerate().map(|(i, l)| (i + 1, l))
 }
 
-/// The 1-based line of a byte offset.
+/// The 1-based line of a byte offset (one scan of the text; for many offsets into one text use
+/// [`LineIndex`]).
 pub(crate) fn line_of_offset(text: &str, offset: usize) -> usize {
     let end = offset.min(text.len());
     text.as_bytes()[..end].iter().filter(|b| **b == b'\n').count() + 1
+}
+
+/// The line starts of one text, so that the line of each of many byte offsets is a binary search
+/// (a reader that names the line of every agent stays linear in its input).
+pub(crate) struct LineIndex {
+    /// Byte offsets of the newlines, ascending.
+    newlines: Vec<usize>,
+}
+
+impl LineIndex {
+    pub(crate) fn new(text: &str) -> Self {
+        LineIndex { newlines: text.bytes().enumerate().filter(|(_, b)| *b == b'\n').map(|(i, _)| i).collect() }
+    }
+
+    /// The 1-based line of a byte offset: one more than the newlines before it.
+    pub(crate) fn line(&self, offset: usize) -> usize {
+        self.newlines.partition_point(|&n| n < offset) + 1
+    }
 }
 
 /// Parses a number, trimming spaces around it.
@@ -100,6 +119,12 @@ mod tests {
         assert_eq!(extension("x.MAP").as_deref(), Some("map"));
         assert_eq!(line_of_offset("a\nb\nc", 2), 2);
         assert_eq!(line_of_offset("a\nb\nc", 99), 3);
+        for text in ["", "a", "a\nb\nc", "\n\nx\n", "ab\n\ncd\ne\n"] {
+            let index = LineIndex::new(text);
+            for offset in 0..=text.len() + 2 {
+                assert_eq!(index.line(offset), line_of_offset(text, offset), "{text:?} at {offset}");
+            }
+        }
         assert!(check_size("s", None, 0, 3).is_err());
         assert!(check_size("s", None, 1 << 13, 1 << 13).is_err());
         assert!(check_size("s", None, 10, 2).is_ok());

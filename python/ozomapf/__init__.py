@@ -22,11 +22,12 @@ from pathlib import Path
 from typing import Any, Literal, NamedTuple
 
 from . import _core
-from ._core import Agent, InputError, Instance, Plan
+from ._core import DEFAULT_MEMORY_LIMIT_MIB, Agent, InputError, Instance, Plan
 
 __version__: str = _core.__version__
 
 __all__ = [
+    "DEFAULT_MEMORY_LIMIT_MIB",
     "SEMANTICS",
     "Agent",
     "InputError",
@@ -161,10 +162,11 @@ def write_scen(instance: Instance, map_file_name: str) -> str:
 
 @dataclass(frozen=True)
 class NoPlan:
-    """Why no plan was found: ``infeasible`` (``agent`` cannot reach its goal) or ``time_limit``
-    (``lower_bound`` is the best lower bound on the optimal cost proven by then)."""
+    """Why no plan was found: ``infeasible`` (``agent`` cannot reach its goal), ``time_limit``
+    or ``memory_limit`` (``lower_bound`` is the best lower bound on the optimal cost proven by
+    then)."""
 
-    kind: Literal["infeasible", "time_limit"]
+    kind: Literal["infeasible", "time_limit", "memory_limit"]
     message: str
     agent: int | None = None
     agent_name: str | None = None
@@ -199,6 +201,7 @@ def solve(
     suboptimality: float = 1.0,
     objective: str = "soc",
     k_robust: int = 0,
+    memory_limit_mib: int = DEFAULT_MEMORY_LIMIT_MIB,
 ) -> SolveResult:
     """Solves ``instance`` optimally (minimum sum of costs) under ``semantics`` (``standard``:
     following and rotations allowed, swaps not; ``m2u``: move only into tiles that were empty at
@@ -207,7 +210,9 @@ def solve(
     Options (docs/solvers.md): ``suboptimality`` W > 1 gives a bounded-suboptimal plan (cost at
     most W times the lower bound in ``stats["lower_bound"]``); ``objective`` ``"makespan"``
     minimises the makespan instead; ``k_robust`` K > 0 keeps every vertex free for K steps after
-    an agent left it (Atzmon et al. 2018; check with ``validate(..., k_robust=K)``).
+    an agent left it (Atzmon et al. 2018; check with ``validate(..., k_robust=K)``);
+    ``memory_limit_mib`` is the solver's memory budget (its search tree and per-agent distance
+    tables, MiB): spent, the result is ``no_plan`` of kind ``memory_limit``.
 
     The solver runs in a worker thread so that Ctrl-C interrupts a long solve.
     """
@@ -216,7 +221,14 @@ def solve(
 
     def call() -> _core.SolveOutcome:
         return _core.solve(
-            instance, semantics, time_limit, seed, suboptimality=suboptimality, objective=objective, k_robust=k_robust
+            instance,
+            semantics,
+            time_limit,
+            seed,
+            suboptimality=suboptimality,
+            objective=objective,
+            k_robust=k_robust,
+            memory_limit_mib=memory_limit_mib,
         )
 
     named = "makespan" if objective == "makespan" else "sum-of-costs"
@@ -289,6 +301,9 @@ def run_solver(
         name = agents[got.agent].name if got.agent is not None and got.agent < len(agents) else None
         message = got.message or f"agent '{name}' cannot reach its goal"
         no_plan = NoPlan("infeasible", message, got.agent, name, got.lower_bound)
+    elif got.reason == "memory_limit":
+        message = f"no plan within the solver's memory budget; the optimal {objective} is at least {got.lower_bound}"
+        no_plan = NoPlan("memory_limit", message, None, None, got.lower_bound)
     else:
         limit = f"{time_limit:g} s" if time_limit is not None else "the time limit"
         message = f"no plan within {limit}; the optimal {objective} is at least {got.lower_bound}"

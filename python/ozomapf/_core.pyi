@@ -8,7 +8,9 @@ from typing import Any, Protocol, final
 _XY = tuple[int, int]
 
 __version__: str
+DEFAULT_MEMORY_LIMIT_MIB: int
 __all__ = [
+    "DEFAULT_MEMORY_LIMIT_MIB",
     "Agent",
     "InputError",
     "Instance",
@@ -184,6 +186,7 @@ def solve(
     heuristic: str = "cg",
     targets: bool = True,
     symmetry: bool = True,
+    memory_limit_mib: int = ...,
 ) -> SolveOutcome: ...
 def optimal_cost_brute_force(
     instance: Instance, semantics: str = "standard", max_states: int = 1000000

@@ -26,6 +26,7 @@ pub use model::{PyAgent, PyInstance, PyPlan};
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", ozomapf_core::VERSION)?;
+    m.add("DEFAULT_MEMORY_LIMIT_MIB", ozomapf_solve::DEFAULT_MEMORY_LIMIT_MIB)?;
     controlled::register(m)?;
     desync::register(m)?;
     errors::register(m)?;

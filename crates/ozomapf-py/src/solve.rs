@@ -79,6 +79,7 @@ pub(crate) fn outcome_to_py(py: Python<'_>, outcome: SolveOutcome) -> PyResult<P
                     ("infeasible", Some(agent), Some(message), stats.lower_bound)
                 }
                 NoPlanReason::TimeLimit { lower_bound } => ("time_limit", None, None, lower_bound),
+                NoPlanReason::MemoryLimit { lower_bound } => ("memory_limit", None, None, lower_bound),
             };
             PySolveOutcome {
                 solved: false,
@@ -99,11 +100,12 @@ pub(crate) fn outcome_to_py(py: Python<'_>, outcome: SolveOutcome) -> PyResult<P
 /// w >= 1 (a plan within w of the lower bound it reports; 1: optimal), `objective` (`soc` or
 /// `makespan`), `k_robust` K (no two agents at one vertex within K steps), `heuristic` (`cg`,
 /// `wdg` or `zero`), `targets` (target reasoning) and `symmetry` (rectangle and corridor
-/// reasoning).
+/// reasoning), `memory_limit_mib` (the solver's memory budget: the constraint tree and the
+/// per-agent distance tables, MiB; spent, the outcome's reason is `memory_limit`).
 #[pyfunction]
 #[pyo3(signature = (
     instance, semantics = "standard", time_limit_s = None, seed = 0, *, suboptimality = 1.0, objective = "soc",
-    k_robust = 0, heuristic = "cg", targets = true, symmetry = true
+    k_robust = 0, heuristic = "cg", targets = true, symmetry = true, memory_limit_mib = ozomapf_solve::DEFAULT_MEMORY_LIMIT_MIB
 ))]
 #[allow(clippy::too_many_arguments)]
 fn solve(
@@ -118,6 +120,7 @@ fn solve(
     heuristic: &str,
     targets: bool,
     symmetry: bool,
+    memory_limit_mib: u64,
 ) -> PyResult<PySolveOutcome> {
     if !(suboptimality.is_finite() && suboptimality >= 1.0) {
         return Err(value_error(format!("the suboptimality must be a number >= 1, not {suboptimality}")));
@@ -141,7 +144,7 @@ fn solve(
         suboptimality,
         objective,
         k_robust,
-        ..CbsConfig::default()
+        memory_limit_mib: Some(memory_limit_mib),
     };
     let time_limit = time_limit(time_limit_s)?;
     let opts = SolveOptions { semantics: crate::model::semantics(semantics)?, time_limit, seed };

@@ -134,12 +134,16 @@ pub struct CbsConfig {
     /// K-robustness (Atzmon et al. 2018): no two agents at one vertex within K time steps of each
     /// other (0: the semantics' conflicts only). See [`crate::conflicts::ConflictKind::Delay`].
     pub k_robust: u32,
-    /// A budget for the constraint tree's memory (its nodes, paths, conflict lists and MDDs, as
-    /// estimated from their sizes), MiB; when it is spent the search stops as at the time limit
-    /// (a [`crate::NoPlanReason::TimeLimit`] with the lower bound proven). `None`: no budget.
-    /// The default, 1400 MiB of estimate, kept every benchmark process under 1.6 GB of peak RSS.
+    /// A budget for the solver's memory (the constraint tree's nodes, paths, conflict lists and
+    /// MDDs, and the per-agent distance tables, as estimated from their sizes), MiB; when it is
+    /// spent the search stops with [`crate::NoPlanReason::MemoryLimit`] and the lower bound
+    /// proven. `None`: no budget. The default, 1400 MiB of estimate, kept every benchmark process
+    /// under 1.8 GB of peak RSS.
     pub memory_limit_mib: Option<u64>,
 }
+
+/// The default memory budget of the searches, MiB ([`CbsConfig::memory_limit_mib`]).
+pub const DEFAULT_MEMORY_LIMIT_MIB: u64 = 1400;
 
 /// The objective CBS minimises.
 #[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
@@ -182,7 +186,7 @@ impl Default for CbsConfig {
             suboptimality: 1.0,
             objective: Objective::Soc,
             k_robust: 0,
-            memory_limit_mib: Some(1400),
+            memory_limit_mib: Some(DEFAULT_MEMORY_LIMIT_MIB),
         }
     }
 }
@@ -266,6 +270,7 @@ enum Ended {
     },
     TimeLimit,
     NodeLimit,
+    MemoryLimit,
 }
 
 /// One CBS search over some of the instance's agents (all of them, or a pair for WDG).
@@ -282,8 +287,10 @@ struct Cbs<'s, 'a> {
     objective: Objective,
     k_robust: u32,
     node_limit: Option<u64>,
-    /// Estimated bytes held by the tree, and the budget for them.
+    /// Estimated bytes held by the tree, those of the distance tables (refreshed now and then:
+    /// [`Cbs::over_budget`]), and the budget for both.
     bytes: u64,
+    heur_bytes: u64,
     byte_limit: Option<u64>,
     low: LowLevel,
     arrival: ArrivalScratch,
@@ -362,6 +369,13 @@ pub(crate) fn search_motion(
     let heur = Heuristics::new(&states, &goals, &starts);
     let mut sic = 0u64;
     for (i, a) in instance.agents.iter().enumerate() {
+        // Thousands of agents on a large map: the distances alone may outlast the limit.
+        if i % 64 == 63 && deadline.is_some_and(|d| Instant::now() >= d) {
+            stats.time_s = started.elapsed().as_secs_f64();
+            stats.lower_bound = sic;
+            let reason = NoPlanReason::TimeLimit { lower_bound: sic };
+            return Searched::NoPlan(SolveOutcome::NoPlan { reason, stats });
+        }
         let mut table = heur.to_goal(i).borrow_mut();
         let d = start_states[i].iter().map(|&s| table.get(&states, s)).min().unwrap_or(u32::MAX);
         if d == u32::MAX {
@@ -412,6 +426,9 @@ pub(crate) fn search_motion(
         }
         Ended::TimeLimit | Ended::NodeLimit => {
             SolveOutcome::NoPlan { reason: NoPlanReason::TimeLimit { lower_bound: stats.lower_bound }, stats }
+        }
+        Ended::MemoryLimit => {
+            SolveOutcome::NoPlan { reason: NoPlanReason::MemoryLimit { lower_bound: stats.lower_bound }, stats }
         }
     };
     Searched::NoPlan(outcome)
@@ -523,6 +540,7 @@ impl<'s, 'a> Cbs<'s, 'a> {
             objective: config.objective,
             k_robust: config.k_robust,
             bytes: 0,
+            heur_bytes: 0,
             byte_limit: config.memory_limit_mib.map(|m| m << 20),
             node_limit,
             low: LowLevel::new(),
@@ -584,6 +602,9 @@ impl<'s, 'a> Cbs<'s, 'a> {
             if self.sh.timed_out() {
                 return Ended::TimeLimit;
             }
+            if i % 256 == 255 && self.over_budget(true) {
+                return Ended::MemoryLimit;
+            }
             self.load_constraints(ROOT, i);
             match self.plan_agent(i) {
                 Search::Found(p) => {
@@ -615,8 +636,8 @@ impl<'s, 'a> Cbs<'s, 'a> {
                 self.open.push(entry);
                 return Ended::NodeLimit;
             }
-            if self.byte_limit.is_some_and(|l| self.bytes >= l) {
-                return Ended::TimeLimit;
+            if self.over_budget(self.node_limit.is_none() && self.stats.expanded.is_multiple_of(256)) {
+                return Ended::MemoryLimit;
             }
             let id = entry.id;
             let locs = ct::path_locs(&self.tree, id, self.agents.len());
@@ -807,13 +828,23 @@ impl<'s, 'a> Cbs<'s, 'a> {
             Ended::Solved { cost, .. } => Some(cost.saturating_sub(sum)),
             Ended::Exhausted { .. } => None,
             // Cut short: the sub-search's best lower bound.
-            Ended::TimeLimit | Ended::NodeLimit => Some(sub.open_bound().saturating_sub(sum)),
+            Ended::TimeLimit | Ended::NodeLimit | Ended::MemoryLimit => Some(sub.open_bound().saturating_sub(sum)),
         };
-        // A time-limited answer is not cached (it would be weaker than a full one).
-        if !matches!(ended, Ended::TimeLimit) {
+        // A time- or memory-limited answer is not cached (it would be weaker than a full one).
+        if !matches!(ended, Ended::TimeLimit | Ended::MemoryLimit) {
             self.pair_cache.insert((la, lb), delta);
         }
         delta
+    }
+
+    /// Whether the estimated memory (the tree's, and the distance tables' as last measured;
+    /// `refresh` measures them again, an O(agents) walk) has reached the budget.
+    fn over_budget(&mut self, refresh: bool) -> bool {
+        let Some(limit) = self.byte_limit else { return false };
+        if refresh {
+            self.heur_bytes = self.sh.heur.heap_bytes();
+        }
+        self.bytes + self.heur_bytes >= limit
     }
 
     /// Loads local agent `agent`'s constraints at node `id` (its base ones at `ROOT`) into

@@ -14,10 +14,21 @@
 //! it, where a breadth-first search per agent would sweep the whole map (most of the solve time
 //! of easy instances; the answers are the same, the tests check them against breadth-first
 //! search).
+//!
+//! Memory in proportion to the work: while all agents' tables together would hold at most
+//! [`DENSE_CELLS`] entries, each table is two dense arrays over the states (one load per look-up);
+//! beyond that (thousands of agents on a large map, where dense tables alone would take gigabytes
+//! before the first search step) each table starts as a hash map of the states it has touched and
+//! turns dense once it holds a sixteenth of the states. The answers are the same either way.
 
+use crate::hashing::FxHashMap;
 use crate::state_graph::{StateGraph, StateId};
 use ozomapf_core::VertexId;
 use std::cell::RefCell;
+
+/// The most table entries (agents x states) the tables are dense for from the start: 2^26 cells,
+/// 512 MiB of two `u32` arrays.
+pub const DENSE_CELLS: u64 = 1 << 26;
 
 /// Per-agent distance-to-goal tables.
 #[derive(Clone, Debug)]
@@ -30,8 +41,16 @@ impl Heuristics {
     /// vertex (`guides[i]`; any vertex is correct, the start is fastest).
     pub fn new(graph: &StateGraph, goals: &[VertexId], guides: &[VertexId]) -> Heuristics {
         assert_eq!(goals.len(), guides.len(), "one guide per goal");
-        let to_goal = goals.iter().zip(guides).map(|(&g, &s)| RefCell::new(ToGoal::new(graph, g, s))).collect();
+        let dense = goals.len() as u64 * graph.num_states() as u64 <= DENSE_CELLS;
+        let to_goal =
+            goals.iter().zip(guides).map(|(&g, &s)| RefCell::new(ToGoal::with_store(graph, g, s, dense))).collect();
         Heuristics { to_goal }
+    }
+
+    /// The heap memory the tables hold now, bytes (an estimate from their sizes; for the solvers'
+    /// memory budget).
+    pub fn heap_bytes(&self) -> u64 {
+        self.to_goal.iter().map(|t| t.borrow().heap_bytes()).sum()
     }
 
     /// Agent `agent`'s distances to its goal (borrow it mutably to ask: asking may extend it).
@@ -40,14 +59,74 @@ impl Heuristics {
     }
 }
 
+/// Per state, the exact distance once closed and the best distance found so far (`u32::MAX`:
+/// none yet).
+#[derive(Clone, Debug)]
+enum Store {
+    Dense { dist: Vec<u32>, g: Vec<u32> },
+    Sparse(FxHashMap<StateId, (u32, u32)>),
+}
+
+impl Store {
+    #[inline]
+    fn dist(&self, s: StateId) -> u32 {
+        match self {
+            Store::Dense { dist, .. } => dist[s as usize],
+            Store::Sparse(m) => m.get(&s).map_or(u32::MAX, |e| e.0),
+        }
+    }
+
+    #[inline]
+    fn g(&self, s: StateId) -> u32 {
+        match self {
+            Store::Dense { g, .. } => g[s as usize],
+            Store::Sparse(m) => m.get(&s).map_or(u32::MAX, |e| e.1),
+        }
+    }
+
+    fn set_dist(&mut self, s: StateId, d: u32) {
+        match self {
+            Store::Dense { dist, .. } => dist[s as usize] = d,
+            Store::Sparse(m) => m.entry(s).or_insert((u32::MAX, u32::MAX)).0 = d,
+        }
+    }
+
+    /// Sets the best distance found so far; a sparse store that has grown past a sixteenth of the
+    /// `n` states turns dense.
+    fn set_g(&mut self, s: StateId, g_new: u32, n: usize) {
+        match self {
+            Store::Dense { g, .. } => g[s as usize] = g_new,
+            Store::Sparse(m) => {
+                m.entry(s).or_insert((u32::MAX, u32::MAX)).1 = g_new;
+                if m.len() > n / 16 {
+                    let (mut dist, mut g) = (vec![u32::MAX; n], vec![u32::MAX; n]);
+                    for (&k, &(d, gk)) in m.iter() {
+                        dist[k as usize] = d;
+                        g[k as usize] = gk;
+                    }
+                    *self = Store::Dense { dist, g };
+                }
+            }
+        }
+    }
+
+    fn heap_bytes(&self) -> u64 {
+        match self {
+            Store::Dense { dist, g } => 4 * (dist.capacity() + g.capacity()) as u64,
+            // A hash map entry: key, value and a control byte, at a load of up to 7/8.
+            Store::Sparse(m) => (m.capacity() as u64) * 13,
+        }
+    }
+}
+
 /// One agent's distances to its goal, found as asked for.
 #[derive(Clone, Debug)]
 pub struct ToGoal {
     /// Exact distance of every closed state (`u32::MAX`: not closed yet, or unreachable once
-    /// `exhausted`).
-    dist: Vec<u32>,
-    /// Best distance found so far (open states).
-    g: Vec<u32>,
+    /// `exhausted`), and the best distance found so far (open states).
+    store: Store,
+    /// The number of states of the graph.
+    n: usize,
     /// OPEN of the reverse search as a bucket queue: `open[f % 4]` holds the (state, g) of f,
     /// taken last in first out (deeper first on ties). f is the least f in OPEN: the heuristic
     /// is consistent and changes by at most one per unit step, so a state found from one of f
@@ -61,11 +140,21 @@ pub struct ToGoal {
 
 impl ToGoal {
     pub fn new(graph: &StateGraph, goal: VertexId, guide: VertexId) -> ToGoal {
+        ToGoal::with_store(graph, goal, guide, true)
+    }
+
+    /// A table with dense arrays (`dense`) or a hash map that turns dense as it grows.
+    fn with_store(graph: &StateGraph, goal: VertexId, guide: VertexId, dense: bool) -> ToGoal {
         let n = graph.num_states();
         let f = graph.manhattan(goal, guide);
+        let store = if dense {
+            Store::Dense { dist: vec![u32::MAX; n], g: vec![u32::MAX; n] }
+        } else {
+            Store::Sparse(FxHashMap::default())
+        };
         let mut t = ToGoal {
-            dist: vec![u32::MAX; n],
-            g: vec![u32::MAX; n],
+            store,
+            n,
             // Room for a small map's search, so that it does not grow them step by step.
             open: std::array::from_fn(|_| Vec::with_capacity(32)),
             f,
@@ -74,16 +163,21 @@ impl ToGoal {
         };
         for i in 0..graph.states_per_vertex() {
             let s = graph.state(goal, i);
-            t.g[s as usize] = 0;
+            t.store.set_g(s, 0, n);
             t.open[f as usize % 4].push((s, 0));
         }
         t
     }
 
+    /// The heap memory this table holds, bytes (an estimate).
+    pub fn heap_bytes(&self) -> u64 {
+        self.store.heap_bytes() + self.open.iter().map(|o| 8 * o.capacity() as u64).sum::<u64>()
+    }
+
     /// The distance (steps) from state `s` to the goal, `u32::MAX` if it cannot reach it.
     #[inline]
     pub fn get(&mut self, graph: &StateGraph, s: StateId) -> u32 {
-        let d = self.dist[s as usize];
+        let d = self.store.dist(s);
         if d != u32::MAX || self.exhausted {
             return d;
         }
@@ -101,13 +195,13 @@ impl ToGoal {
                 self.f += 1;
                 continue;
             };
-            if self.dist[u as usize] != u32::MAX || g > self.g[u as usize] {
+            if self.store.dist(u) != u32::MAX || g > self.store.g(u) {
                 continue; // closed before, or a stale entry
             }
-            self.dist[u as usize] = g;
+            self.store.set_dist(u, g);
             for &p in graph.predecessors(u) {
-                if self.dist[p as usize] == u32::MAX && g + 1 < self.g[p as usize] {
-                    self.g[p as usize] = g + 1;
+                if self.store.dist(p) == u32::MAX && g + 1 < self.store.g(p) {
+                    self.store.set_g(p, g + 1, self.n);
                     let f = g + 1 + graph.manhattan(graph.vertex_of(p), self.guide);
                     debug_assert!((self.f..=self.f + 2).contains(&f), "f {f} from {}", self.f);
                     self.open[f as usize % 4].push((p, g + 1));
@@ -119,7 +213,9 @@ impl ToGoal {
         }
         self.exhausted = true;
         self.open = Default::default();
-        self.g = Vec::new();
+        if let Store::Dense { g, .. } = &mut self.store {
+            *g = Vec::new();
+        }
         u32::MAX
     }
 }
@@ -152,7 +248,8 @@ mod tests {
             let n = grid.num_tiles() as u64;
             let (goal, guide) = (rng(n) as VertexId, rng(n) as VertexId);
             let want = graph.distances_to(goal);
-            let mut t = ToGoal::new(&graph, goal, guide);
+            // Dense from the start (cases 0 and 1 of every 4), or sparse, turning dense as it grows.
+            let mut t = ToGoal::with_store(&graph, goal, guide, case % 4 < 2);
             let mut order: Vec<StateId> = (0..graph.num_states() as StateId).collect();
             for i in (1..order.len()).rev() {
                 order.swap(i, rng(i as u64 + 1) as usize);

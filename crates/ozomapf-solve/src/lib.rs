@@ -45,7 +45,7 @@ pub mod state_graph;
 pub mod vertex_cover;
 mod visited;
 
-pub use cbs::{CbsConfig, Heuristic, Objective};
+pub use cbs::{CbsConfig, Heuristic, Objective, DEFAULT_MEMORY_LIMIT_MIB};
 pub use outcome::{NoPlanReason, SolveOptions, SolveOutcome, SolveStats};
 
 use ozomapf_core::Instance;

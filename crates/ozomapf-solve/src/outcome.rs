@@ -39,6 +39,9 @@ pub enum NoPlanReason {
     Infeasible { agent: usize, message: String },
     /// The time limit ran out; the best lower bound proven by then.
     TimeLimit { lower_bound: u64 },
+    /// The memory budget was spent (the solver's estimate of what it holds: the constraint tree,
+    /// the per-agent distance tables); the best lower bound proven by then.
+    MemoryLimit { lower_bound: u64 },
 }
 
 /// A solver's answer.

@@ -40,7 +40,10 @@ fn cross_check(semantics: Semantics, seed: u64) {
                         panic!("CBS found {plan:?} for an infeasible instance {inst:?} under {semantics}")
                     }
                     SolveOutcome::NoPlan { reason: NoPlanReason::Infeasible { .. }, .. } => infeasible_bfs += 1,
-                    SolveOutcome::NoPlan { reason: NoPlanReason::TimeLimit { .. }, .. } => infeasible_search += 1,
+                    SolveOutcome::NoPlan {
+                        reason: NoPlanReason::TimeLimit { .. } | NoPlanReason::MemoryLimit { .. },
+                        ..
+                    } => infeasible_search += 1,
                 }
             }
         }

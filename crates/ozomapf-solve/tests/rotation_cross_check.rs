@@ -89,7 +89,10 @@ fn cross_check(semantics: Semantics, seed: u64) {
                         panic!("CBS found {plan:?} for an infeasible instance {inst:?} under {semantics}")
                     }
                     SolveOutcome::NoPlan {
-                        reason: NoPlanReason::Infeasible { .. } | NoPlanReason::TimeLimit { .. },
+                        reason:
+                            NoPlanReason::Infeasible { .. }
+                            | NoPlanReason::TimeLimit { .. }
+                            | NoPlanReason::MemoryLimit { .. },
                         ..
                     } => infeasible += 1,
                 }

@@ -37,6 +37,7 @@ from .common import (
     add_command,
     add_semantics_option,
     non_negative_int,
+    positive_int,
     seconds,
     write_output,
 )
@@ -114,6 +115,14 @@ def add_solver_options(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument("--objective", choices=["soc", "makespan"], default="soc", help="what to minimise (default soc)")
     p.add_argument(
+        "--memory-limit",
+        type=positive_int,
+        default=ozomapf.DEFAULT_MEMORY_LIMIT_MIB,
+        metavar="MIB",
+        help="the solver's memory budget: its search tree and per-agent distance tables, MiB; when spent it stops "
+        f"and says so (default {ozomapf.DEFAULT_MEMORY_LIMIT_MIB})",
+    )
+    p.add_argument(
         "--k-robust",
         type=non_negative_int,
         default=0,
@@ -131,6 +140,7 @@ def solve_instance(
     suboptimality: float = 1.0,
     objective: str = "soc",
     k_robust: int = 0,
+    memory_limit_mib: int = ozomapf.DEFAULT_MEMORY_LIMIT_MIB,
 ) -> ozomapf.SolveResult:
     """:func:`ozomapf.solve` with the solver options (in a worker thread, so Ctrl-C interrupts it)."""
     if solver == "cbs":
@@ -142,6 +152,7 @@ def solve_instance(
             suboptimality=suboptimality,
             objective=objective,
             k_robust=k_robust,
+            memory_limit_mib=memory_limit_mib,
         )
     heuristic, targets, symmetry = SOLVERS[solver]
     return ozomapf.run_solver(
@@ -156,6 +167,7 @@ def solve_instance(
             heuristic=heuristic,
             targets=targets,
             symmetry=symmetry,
+            memory_limit_mib=memory_limit_mib,
         ),
         instance,
         semantics,
@@ -277,6 +289,7 @@ def _work_ozomapf(job: dict[str, Any]) -> dict[str, Any]:
             suboptimality=job["suboptimality"],
             objective=job["objective"],
             k_robust=job["k_robust"],
+            memory_limit_mib=job["memory_limit_mib"],
         )
         wall = time.perf_counter() - started
         return r, float(r.stats.get("time_s", wall)), wall
@@ -437,6 +450,7 @@ def run(args: argparse.Namespace) -> int:
                 "suboptimality": args.suboptimality,
                 "objective": args.objective,
                 "k_robust": args.k_robust,
+                "memory_limit_mib": args.memory_limit,
                 "repeat_under": args.repeat_under,
             }
             solvers = [label] + (["pymapf"] if args.compare and failures["pymapf"] < 2 else [])

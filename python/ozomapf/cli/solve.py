@@ -94,6 +94,7 @@ def run(args: argparse.Namespace) -> int:
             suboptimality=args.suboptimality,
             objective=args.objective,
             k_robust=args.k_robust,
+            memory_limit_mib=args.memory_limit,
         )
     stats = result.stats
     if result.plan is None:

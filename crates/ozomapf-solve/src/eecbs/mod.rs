@@ -139,6 +139,7 @@ enum Ended {
     Solved { paths: Vec<Path> },
     Exhausted { agent: usize },
     TimeLimit,
+    MemoryLimit,
 }
 
 /// A child of an expansion, before it is added.
@@ -177,8 +178,10 @@ struct Eecbs<'a> {
     cost_error: f64,
     distance_error: f64,
     errors: u64,
-    /// Estimated bytes held by the tree, and the budget for them.
+    /// Estimated bytes held by the tree, those of the distance tables (as last measured:
+    /// [`Eecbs::over_budget`]), and the budget for both.
     bytes: u64,
+    heur_bytes: u64,
     byte_limit: Option<u64>,
     stats: SolveStats,
 }
@@ -204,6 +207,12 @@ pub fn solve(instance: &Instance, opts: &SolveOptions, config: &CbsConfig) -> So
     let heur = Heuristics::new(&states, &goals, &starts);
     let mut sic = 0u64;
     for (i, a) in instance.agents.iter().enumerate() {
+        // Thousands of agents on a large map: the distances alone may outlast the limit.
+        if i % 64 == 63 && deadline.is_some_and(|d| Instant::now() >= d) {
+            stats.time_s = started.elapsed().as_secs_f64();
+            stats.lower_bound = sic;
+            return SolveOutcome::NoPlan { reason: NoPlanReason::TimeLimit { lower_bound: sic }, stats };
+        }
         let d = heur.to_goal(i).borrow_mut().get(&states, starts[i]);
         if d == u32::MAX {
             let message = format!("agent '{}' cannot reach its goal {} from its start {}", a.name, a.goal, a.start);
@@ -236,6 +245,7 @@ pub fn solve(instance: &Instance, opts: &SolveOptions, config: &CbsConfig) -> So
         distance_error: 0.0,
         errors: 0,
         bytes: 0,
+        heur_bytes: 0,
         byte_limit: config.memory_limit_mib.map(|m| m << 20),
         stats: SolveStats { lower_bound: sic, ..SolveStats::default() },
     };
@@ -259,6 +269,9 @@ pub fn solve(instance: &Instance, opts: &SolveOptions, config: &CbsConfig) -> So
         }
         Ended::TimeLimit => {
             SolveOutcome::NoPlan { reason: NoPlanReason::TimeLimit { lower_bound: stats.lower_bound }, stats }
+        }
+        Ended::MemoryLimit => {
+            SolveOutcome::NoPlan { reason: NoPlanReason::MemoryLimit { lower_bound: stats.lower_bound }, stats }
         }
     }
 }
@@ -286,6 +299,16 @@ fn stats_json(s: &SolveStats) -> serde_json::Map<String, serde_json::Value> {
 impl Eecbs<'_> {
     fn timed_out(&self) -> bool {
         self.deadline.is_some_and(|d| Instant::now() >= d)
+    }
+
+    /// Whether the estimated memory (the tree's, and the distance tables' as last measured;
+    /// `refresh` measures them again, an O(agents) walk) has reached the budget.
+    fn over_budget(&mut self, refresh: bool) -> bool {
+        let Some(limit) = self.byte_limit else { return false };
+        if refresh {
+            self.heur_bytes = self.heur.heap_bytes();
+        }
+        self.bytes + self.heur_bytes >= limit
     }
 
     fn make_plan(&self, paths: &[Path], seed: u64, stats: &SolveStats) -> Plan {
@@ -382,6 +405,9 @@ impl Eecbs<'_> {
             if self.timed_out() {
                 return Ended::TimeLimit;
             }
+            if i % 256 == 255 && self.over_budget(true) {
+                return Ended::MemoryLimit;
+            }
         }
         let paths: Vec<&[VertexId]> = root.iter().map(|r| &r.path[..]).collect();
         let cost = paths.iter().map(|p| cost_of(p)).sum();
@@ -405,8 +431,11 @@ impl Eecbs<'_> {
         let mut last_agent = 0;
         while let Some((entry, _, lb_min)) = self.lists.select() {
             self.stats.lower_bound = self.stats.lower_bound.max(lb_min);
-            if self.timed_out() || self.byte_limit.is_some_and(|l| self.bytes >= l) {
+            if self.timed_out() {
                 return Ended::TimeLimit;
+            }
+            if self.over_budget(self.stats.expanded.is_multiple_of(256)) {
+                return Ended::MemoryLimit;
             }
             let id = entry.id;
             let locs = ct::path_locs(&self.tree, id, self.instance.agents.len());

@@ -3,6 +3,7 @@ listening on /api/events; the display's state posted to /api/state reaches the r
 
 from __future__ import annotations
 
+import asyncio
 import time
 from collections.abc import Iterator
 
@@ -80,16 +81,20 @@ def test_stopping_the_server_ends_the_streams() -> None:
 
 
 def test_a_slow_listener_loses_old_events_not_the_server() -> None:
-    hub = EventHub()
-    stream = hub.stream(keep_alive_s=0.05)
-    assert next(stream).startswith(b"retry:")
-    for i in range(1000):
-        hub.publish("remote", {"command": "start", "i": i})
-    kept = [next(stream) for _ in range(MAX_QUEUED)]
-    assert b'"i":744}' in kept[0] and b'"i":999}' in kept[-1]
-    assert next(stream) == KEEP_ALIVE_FRAME  # nothing more was queued
-    hub.close()
-    assert list(stream) == []
+    async def listen() -> None:
+        hub = EventHub()
+        stream = hub.stream(keep_alive_s=0.05)
+        assert (await anext(stream)).startswith(b"retry:")
+        for i in range(1000):
+            assert hub.publish("remote", {"command": "start", "i": i}) == 1
+        kept = [await anext(stream) for _ in range(MAX_QUEUED)]
+        assert b'"i":744}' in kept[0] and b'"i":999}' in kept[-1]
+        assert await anext(stream) == KEEP_ALIVE_FRAME  # nothing more was queued
+        hub.close()
+        assert [frame async for frame in stream] == []
+        assert hub.count() == 0
+
+    asyncio.run(listen())
 
 
 def test_remote_pages_watch_but_are_not_counted_as_displays(server) -> None:

@@ -7,14 +7,17 @@ import json
 from collections.abc import Callable
 from typing import Any
 
-from . import instances, runs
+from starlette.concurrency import run_in_threadpool
+
+from . import instances, limits, runs, solver
 from .app import App
 from .errors import ApiError
 from .savefile import write_atomically
 
 REMOTE_COMMANDS = ("start", "pause", "reset")
-MAX_STATE_BYTES = 16 * 1024
 
+#: A route: a function of the app and the request's JSON body; a coroutine function (the solve)
+#: runs on the event loop, any other in a worker thread.
 Route = Callable[[App, Any], Any]
 
 
@@ -79,7 +82,8 @@ def post_format(_app: App, body: Any) -> Any:
     return {"toml": instances.to_toml(instances.from_editor(_object(body).get("instance")))}
 
 
-def post_solve(app: App, body: Any) -> Any:
+def _solve_request(body: Any) -> tuple[str, str, str | None]:
+    """What to solve: the instance as native TOML (checked against the limits), semantics, preset."""
     instance = _instance_from_body(body)
     semantics = _object(body).get("semantics", instances.DEFAULT_SEMANTICS)
     if not isinstance(semantics, str):
@@ -87,8 +91,13 @@ def post_solve(app: App, body: Any) -> Any:
     preset = _object(body).get("preset")
     if preset is not None and not isinstance(preset, str):
         raise ApiError(400, "bad_request", "'preset' must be a string")
-    with app.solve_lock:
-        solved = instances.solve_show(instance, semantics, preset or None)
+    return instances.to_toml(instance), instances.check_semantics(semantics), preset or None
+
+
+async def post_solve(app: App, body: Any) -> Any:
+    toml, semantics, preset = await run_in_threadpool(_solve_request, body)
+    async with app.solving():
+        solved = await solver.solve(toml, semantics, preset)
     version = app.state.set_show(solved.show_json)
     app.hub.publish("show", {"version": version})
     meta = json.dumps({"cost": solved.cost, "makespan": solved.makespan, "semantics": semantics, "version": version})
@@ -140,4 +149,4 @@ POST_ROUTES: dict[str, Route] = {
     "/api/runs": runs.post_run,
 }
 
-BODY_LIMITS = {"/api/state": MAX_STATE_BYTES}
+BODY_LIMITS = {"/api/state": limits.MAX_STATE_BYTES}

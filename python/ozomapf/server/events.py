@@ -1,19 +1,23 @@
-"""The Server-Sent Events hub: each listener of ``GET /api/events`` has a queue; publishing puts
-one event on every queue. Closing the hub ends every stream."""
+"""The Server-Sent Events hub: each listener of ``GET /api/events`` has a bounded queue of frames;
+publishing (from any thread) puts one frame on every queue and wakes the listeners' streams on
+the server's event loop. Closing the hub ends every stream."""
 
 from __future__ import annotations
 
+import asyncio
+import collections
 import contextlib
 import json
-import queue
 import threading
-from collections.abc import Generator
+from collections.abc import AsyncGenerator
 from typing import Any
 
 KEEP_ALIVE_S = 15.0
 MAX_QUEUED = 256
 
-_CLOSED = object()
+KEEP_ALIVE_FRAME = b": keep-alive\n\n"
+RETRY_FRAME = b"retry: 1000\n\n"
+_CLOSED = b""  # the end of the stream (no real frame is empty)
 
 
 def sse_frame(event: str, data: Any) -> bytes:
@@ -21,70 +25,75 @@ def sse_frame(event: str, data: Any) -> bytes:
     return f"event: {event}\ndata: {json.dumps(data, separators=(',', ':'))}\n\n".encode()
 
 
-KEEP_ALIVE_FRAME = b": keep-alive\n\n"
+class _Listener:
+    """One stream's queue: the oldest frames go when it is full (a slow listener loses old
+    events rather than holding the server up)."""
+
+    def __init__(self, role: str, loop: asyncio.AbstractEventLoop) -> None:
+        self.role = role
+        self.loop = loop
+        self.frames: collections.deque[bytes] = collections.deque(maxlen=MAX_QUEUED)
+        self.wake = asyncio.Event()
+
+    def put(self, frame: bytes) -> None:
+        self.frames.append(frame)
+        with contextlib.suppress(RuntimeError):  # the loop has closed: nobody is listening
+            self.loop.call_soon_threadsafe(self.wake.set)
 
 
 class EventHub:
     def __init__(self) -> None:
         self._lock = threading.Lock()
-        self._listeners: dict[queue.Queue[object], str] = {}
-        self._closed = threading.Event()
+        self._listeners: list[_Listener] = []
+        self._closed = False
 
     def count(self, role: str | None = None) -> int:
         """How many listeners there are (of one role: `display`, `remote`)."""
         with self._lock:
-            return sum(1 for r in self._listeners.values() if role is None or r == role)
+            return sum(1 for li in self._listeners if role is None or li.role == role)
 
     def publish(self, event: str, data: Any) -> int:
-        """Sends an event to every listener; returns how many display pages listen. A listener
-        too slow to take MAX_QUEUED events loses the oldest ones rather than holding the server up."""
+        """Sends an event to every listener; returns how many display pages listen."""
         frame = sse_frame(event, data)
         with self._lock:
             targets = list(self._listeners)
-            displays = sum(1 for r in self._listeners.values() if r == "display")
-        for q in targets:
-            while True:
-                try:
-                    q.put_nowait(frame)
-                    break
-                except queue.Full:
-                    with contextlib.suppress(queue.Empty):
-                        q.get_nowait()
-        return displays
+        for li in targets:
+            li.put(frame)
+        return sum(1 for li in targets if li.role == "display")
 
-    def stream(self, role: str = "display", keep_alive_s: float = KEEP_ALIVE_S) -> Generator[bytes, None, None]:
+    async def stream(self, role: str = "display", keep_alive_s: float = KEEP_ALIVE_S) -> AsyncGenerator[bytes, None]:
         """The frames for one listener (a `display` page, or a `remote` page that only watches),
         a keep-alive comment when idle, until the hub closes. The listener is registered before
-        the first frame (a retry hint) is yielded."""
-        q: queue.Queue[object] = queue.Queue(MAX_QUEUED)
+        the first frame (a retry hint) is yielded, and forgotten when the stream ends or is
+        cancelled (the client went away)."""
+        listener = _Listener(role, asyncio.get_running_loop())
         with self._lock:
-            self._listeners[q] = role
+            if self._closed:
+                return
+            self._listeners.append(listener)
         try:
-            yield b"retry: 1000\n\n"
-            while not self._closed.is_set():
-                try:
-                    item = q.get(timeout=keep_alive_s)
-                except queue.Empty:
-                    yield KEEP_ALIVE_FRAME
-                    continue
-                if item is _CLOSED:
-                    return
-                assert isinstance(item, bytes)
-                yield item
+            yield RETRY_FRAME
+            while True:
+                if not listener.frames:
+                    try:
+                        await asyncio.wait_for(listener.wake.wait(), keep_alive_s)
+                    except TimeoutError:
+                        yield KEEP_ALIVE_FRAME
+                        continue
+                listener.wake.clear()
+                while listener.frames:
+                    frame = listener.frames.popleft()
+                    if frame == _CLOSED:
+                        return
+                    yield frame
         finally:
             with self._lock:
-                self._listeners.pop(q, None)
+                if listener in self._listeners:
+                    self._listeners.remove(listener)
 
     def close(self) -> None:
-        self._closed.set()
         with self._lock:
+            self._closed = True
             targets = list(self._listeners)
-        for q in targets:
-            try:
-                q.put_nowait(_CLOSED)
-            except queue.Full:
-                try:
-                    q.get_nowait()
-                    q.put_nowait(_CLOSED)
-                except (queue.Empty, queue.Full):
-                    pass
+        for li in targets:
+            li.put(_CLOSED)

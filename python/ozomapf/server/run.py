@@ -3,21 +3,26 @@ embedding) and `serve` (prints the URLs, opens the browser, blocks until Ctrl-C)
 
 from __future__ import annotations
 
+import asyncio
 import errno
+import logging
 import os
 import socket
 import sys
 import threading
 import webbrowser
 from collections.abc import Callable
-from http.server import ThreadingHTTPServer
 from types import TracebackType
 from typing import TextIO
 from urllib.parse import quote
 
+import uvicorn
+
+from . import instances, limits
 from .app import App
-from .errors import ServerError
-from .handler import handler_for
+from .asgi import ServerApp
+from .errors import ApiError, ServerError
+from .protocol import GuardedH11Protocol
 from .security import TOKEN_QUERY, Access, is_loopback
 from .state import ServerState
 from .static import PAGES
@@ -25,33 +30,43 @@ from .static import PAGES
 DEFAULT_HOST = "127.0.0.1"
 DEFAULT_PORT = 8737
 WILDCARD_HOSTS = frozenset({"0.0.0.0", "::", ""})
-
-
-class _HTTPServer(ThreadingHTTPServer):
-    daemon_threads = True
-    block_on_close = False
-
-
-class _HTTPServerV6(_HTTPServer):
-    address_family = socket.AF_INET6
+BACKLOG = 512
 
 
 class ServerHandle:
     """A running server. `url` is the page it was started on; `urls` has every page's URL;
     `stop()` (or leaving the `with` block) shuts it down and ends every event stream."""
 
-    def __init__(self, httpd: _HTTPServer, app: App, host: str, page: str) -> None:
-        self._httpd = httpd
+    def __init__(self, sock: socket.socket, app: App, host: str, page: str) -> None:
+        self._sock = sock
         self._app = app
         self.host = host
-        self.port: int = httpd.server_address[1]
+        self.port: int = sock.getsockname()[1]
         self.token = app.access.token
         self.base_url = f"http://{_url_host(_local_host(host))}:{self.port}"
         self.urls = {p: page_url(self.base_url, p, self.token) for p in PAGES}
         self.url = self.urls[page]
-        self._thread = threading.Thread(target=httpd.serve_forever, kwargs={"poll_interval": 0.2}, daemon=True)
+        self._server = uvicorn.Server(_config(app))
+        self._started = threading.Event()
+        self._finished = threading.Event()  # not Thread.is_alive: a Ctrl-C during join() can make it lie
+        self._thread = threading.Thread(target=self._run, name="ozomapf-server", daemon=True)
         self._stopped = False
         self._thread.start()
+        self._started.wait(10)
+
+    def _run(self) -> None:
+        async def serve() -> None:
+            starting = asyncio.ensure_future(self._server.serve(sockets=[self._sock]))
+            while not self._server.started and not starting.done():
+                await asyncio.sleep(0.01)
+            self._started.set()
+            await starting
+
+        try:
+            asyncio.run(serve())
+        finally:
+            self._started.set()
+            self._finished.set()
 
     @property
     def app(self) -> App:
@@ -65,23 +80,59 @@ class ServerHandle:
 
     def wait(self, timeout: float | None = None) -> bool:
         """Waits for the server thread to end; whether it has."""
-        self._thread.join(timeout)
-        return not self._thread.is_alive()
+        return self._finished.wait(timeout)
 
     def stop(self) -> None:
         if self._stopped:
             return
         self._stopped = True
         self._app.hub.close()
-        self._httpd.shutdown()
-        self._httpd.server_close()
-        self._thread.join(5)
+        self._server.should_exit = True
+        if not self._finished.wait(10):  # uvicorn closes the socket when it ends; if it did not end:
+            self._sock.close()
 
     def __enter__(self) -> ServerHandle:
         return self
 
     def __exit__(self, t: type[BaseException] | None, e: BaseException | None, tb: TracebackType | None) -> None:
         self.stop()
+
+
+def _config(app: App) -> uvicorn.Config:
+    """uvicorn as the server runs it: HTTP/1.1 through h11 with the deadlines and the connection
+    cap of GuardedH11Protocol (ozomapf.server.protocol), no lifespan, no access log."""
+    logging.getLogger("uvicorn.error").setLevel(logging.ERROR)  # bad requests are answered, not logged
+    return uvicorn.Config(
+        ServerApp(app),
+        http=GuardedH11Protocol,
+        ws="none",
+        lifespan="off",
+        loop="asyncio",
+        interface="asgi3",
+        log_config=None,
+        access_log=False,
+        server_header=False,
+        date_header=True,
+        timeout_keep_alive=int(limits.IDLE_TIMEOUT_S),
+        timeout_graceful_shutdown=1,
+        backlog=BACKLOG,
+        h11_max_incomplete_event_size=limits.MAX_HEADER_BYTES,
+    )
+
+
+def _listen(host: str, port: int) -> socket.socket:
+    infos = socket.getaddrinfo(host or None, port, type=socket.SOCK_STREAM, flags=socket.AI_PASSIVE)
+    family, kind, proto, _, address = infos[0]
+    sock = socket.socket(family, kind, proto)
+    try:
+        sock.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        sock.bind(address)
+        sock.listen(BACKLOG)
+    except OSError:
+        sock.close()
+        raise
+    sock.setblocking(False)
+    return sock
 
 
 def page_url(base_url: str, page: str, token: str | None) -> str:
@@ -103,14 +154,25 @@ def start_server(
     """Starts the server in a background thread and returns at once (port 0: a free port)."""
     if page not in PAGES:
         raise ValueError(f"unknown page '{page}' (expected one of {', '.join(PAGES)})")
+    if page == "editor" and instance_toml:
+        _check_limits(instance_toml, instance_path)
     access = Access.for_bind(host, allow_lan_token)
     app = App(ServerState.new(show_json, instance_toml, instance_path), access, quiet=quiet)
-    server_class = _HTTPServerV6 if ":" in host else _HTTPServer
     try:
-        httpd = server_class((host, port), handler_for(app))
+        sock = _listen(host, port)
     except OSError as e:
         raise ServerError(_bind_message(host, port, e)) from None
-    return ServerHandle(httpd, app, host, page)
+    return ServerHandle(sock, app, host, page)
+
+
+def _check_limits(instance_toml: str, instance_path: str | os.PathLike[str] | None) -> None:
+    """The editor takes an instance within the server's limits (docs/server.md "Limits")."""
+    source = os.fspath(instance_path) if instance_path is not None else "the instance"
+    try:
+        instances.parse_toml(instance_toml, source)
+    except ApiError as e:
+        if e.status == 413:
+            raise ServerError(e.message) from None
 
 
 def serve(

@@ -16,7 +16,6 @@
 from __future__ import annotations
 
 import asyncio
-import time
 from typing import Any
 
 import h11
@@ -44,7 +43,13 @@ class GuardedH11Protocol(H11Protocol):
         super().__init__(*args, **kwargs)
         self._request_deadline: asyncio.TimerHandle | None = None
         self._write_deadline: asyncio.TimerHandle | None = None
-        self._since = time.monotonic()
+        # The connections of this server that are sending a request or idle, oldest first (a
+        # dict keeps insertion order): the ones that may be closed to make room.
+        waiting = getattr(self.server_state, "ozomapf_waiting", None)
+        if waiting is None:
+            waiting = {}
+            self.server_state.ozomapf_waiting = waiting  # type: ignore[attr-defined]
+        self._waiting: dict[GuardedH11Protocol, None] = waiting
 
     # -- the connection cap -------------------------------------------------------------------
 
@@ -52,28 +57,25 @@ class GuardedH11Protocol(H11Protocol):
         super().connection_made(transport)
         self._arm_request_deadline()
         if len(self.connections) > limits.MAX_CONNECTIONS:
-            victim = self._oldest_waiting()
+            victim = next(iter(self._waiting), None)
             if victim is None:
                 self._close_with(BUSY_ANSWER)
-            else:
-                victim._close_with(TIMEOUT_ANSWER if victim._half_sent() else b"")
+                return
+            self._waiting.pop(victim)
+            victim._close_with(TIMEOUT_ANSWER if victim._half_sent() else b"")
+        self._set_waiting(True)
 
-    def _answering(self) -> bool:
-        """Whether this connection's request is with the application (being answered)."""
-        return self.cycle is not None and not self.cycle.response_complete and self.conn.their_state is not h11.IDLE
+    def _set_waiting(self, waiting: bool) -> None:
+        """Waiting: sending a request or idle (to the end of the order); else its whole request is
+        being answered."""
+        self._waiting.pop(self, None)
+        if waiting:
+            self._waiting[self] = None
 
     def _half_sent(self) -> bool:
         return self.conn.their_state is h11.SEND_BODY or (
             self.conn.their_state is h11.IDLE and bool(self.conn.trailing_data[0])
         )
-
-    def _oldest_waiting(self) -> GuardedH11Protocol | None:
-        waiting = [
-            c
-            for c in self.connections
-            if c is not self and isinstance(c, GuardedH11Protocol) and not c._answering() and not c._closing()
-        ]
-        return min(waiting, key=lambda c: c._since, default=None)
 
     def _closing(self) -> bool:
         return self.transport is None or self.transport.is_closing()
@@ -89,7 +91,6 @@ class GuardedH11Protocol(H11Protocol):
 
     def _arm_request_deadline(self) -> None:
         if self._request_deadline is None:
-            self._since = time.monotonic()
             self._request_deadline = self.loop.call_later(limits.REQUEST_TIMEOUT_S, self._request_timed_out)
 
     def _disarm_request_deadline(self) -> None:
@@ -109,14 +110,18 @@ class GuardedH11Protocol(H11Protocol):
         super().data_received(data)
         if self.conn.their_state is h11.DONE or self.conn.their_state is h11.MUST_CLOSE:
             self._disarm_request_deadline()
+            if self.cycle is not None and not self.cycle.response_complete:
+                self._set_waiting(False)  # the whole request is with the application
 
     def on_response_complete(self) -> None:
         super().on_response_complete()
         if self._half_sent():
             self._arm_request_deadline()
-        self._since = time.monotonic()
+        if not self._closing():
+            self._set_waiting(True)
 
     def connection_lost(self, exc: Exception | None) -> None:
+        self._set_waiting(False)
         self._disarm_request_deadline()
         self._disarm_write_deadline()
         super().connection_lost(exc)

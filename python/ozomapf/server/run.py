@@ -30,7 +30,7 @@ from .static import PAGES
 DEFAULT_HOST = "127.0.0.1"
 DEFAULT_PORT = 8737
 WILDCARD_HOSTS = frozenset({"0.0.0.0", "::", ""})
-BACKLOG = 512
+BACKLOG = 4096  # the kernel caps it (net.core.somaxconn)
 
 
 class ServerHandle:

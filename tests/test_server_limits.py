@@ -1,0 +1,124 @@
+"""The server's one set of limits (ozomapf.server.limits): JSON bodies, instances from any text or
+file, and solves in a child process capped in time and memory, after which the next solve is
+served as before."""
+
+from __future__ import annotations
+
+import random
+import subprocess
+import sys
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+from server_http import get, post
+
+import ozomapf
+from ozomapf.server import ServerError, limits, start_server
+from ozomapf.server.errors import ApiError
+
+SNAKE = ozomapf.load_instance("snake")
+SNAKE_TOML = ozomapf.write_instance(SNAKE, "native")
+
+
+def largest_instance() -> str:
+    """A map and agent count at the limits: the solver can neither solve it in 30 s nor in little memory."""
+    side, n = limits.MAX_GRID_SIDE, limits.MAX_AGENTS
+    rng = random.Random(3)
+    tiles = [(x, y) for x in range(side) for y in range(side)]
+    starts, goals = rng.sample(tiles, n), rng.sample(tiles, n)
+    agents = [(f"a{i}", starts[i], goals[i]) for i in range(n)]
+    return ozomapf.write_instance(ozomapf.Instance(side, side, agents, [], [], "largest"), "native")
+
+
+@pytest.fixture
+def server() -> Iterator[object]:
+    with start_server("", instance_toml=SNAKE_TOML, port=0, page="editor") as h:
+        yield h
+
+
+def assert_the_snake_still_solves(server) -> None:
+    answer = post(server.base_url, "/api/solve", {"toml": SNAKE_TOML})
+    assert answer.status == 200, answer.body[:300]
+    assert answer.json()["cost"] == ozomapf.solve(SNAKE, "m2u").cost
+
+
+@pytest.mark.parametrize(
+    ("raw", "words"),
+    [
+        (b"[" * 17 + b"]" * 17, "deeper than 16"),
+        (b"[" * 5000 + b"]" * 5000, "deeper than 16"),
+        (b'{"a": 12345678901234567}', "out of range"),
+        (b'{"a": 1e16}', "out of range"),
+        (b'{"a": -Infinity}', "not a JSON number"),
+        (b'{"a": "\xff"}', "not JSON"),
+    ],
+)
+def test_json_beyond_the_limits_is_refused(raw: bytes, words: str) -> None:
+    with pytest.raises(ApiError) as e:
+        limits.parse_json(raw)
+    assert e.value.status == 400 and words in e.value.message
+
+
+def test_json_within_the_limits_is_read() -> None:
+    deep = b"[" * 16 + b"]" * 16
+    assert limits.parse_json(deep) is not None
+    assert limits.parse_json(b'{"t_s": 12.5, "n": 9007199254740991}') == {"t_s": 12.5, "n": 2**53 - 1}
+
+
+def test_a_solve_out_of_memory_ends_its_child_only(server, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(limits, "SOLVE_MEMORY_MIB", 200)
+    answer = post(server.base_url, "/api/solve", {"toml": largest_instance()})
+    assert answer.status == 422, answer.body[:300]
+    assert answer.json()["error"] == {
+        "kind": "no_plan",
+        "message": "the solve needed more than the server's 200 MiB of memory",
+    }
+    assert_the_snake_still_solves(server)
+
+
+def test_a_solve_out_of_time_says_so(server, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(limits, "SOLVE_TIME_LIMIT_S", 1.0)
+    answer = post(server.base_url, "/api/solve", {"toml": largest_instance()})
+    assert answer.status == 422 and "no plan within 1 s" in answer.json()["error"]["message"]
+    assert_the_snake_still_solves(server)
+
+
+def test_a_child_past_its_deadline_is_killed(server, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(limits, "SOLVE_TIME_LIMIT_S", 1.0)
+    monkeypatch.setattr(limits, "SOLVE_GRACE_S", -0.9)  # the server stops waiting before the solver does
+    answer = post(server.base_url, "/api/solve", {"toml": largest_instance()})
+    assert answer.status == 422
+    assert answer.json()["error"]["message"] == "no plan within the server's time limit of 1 s"
+    monkeypatch.setattr(limits, "SOLVE_GRACE_S", 15.0)
+    assert_the_snake_still_solves(server)
+
+
+def big_file(folder: Path) -> Path:
+    side = limits.MAX_GRID_SIDE + 1
+    agents = [("a1", (0, 0), (side - 1, 0))]
+    path = folder / "wide.toml"
+    path.write_text(ozomapf.write_instance(ozomapf.Instance(side, 2, agents, [], [], "wide"), "native"))
+    return path
+
+
+def test_the_editor_refuses_a_file_over_the_limits(tmp_path: Path) -> None:
+    path = big_file(tmp_path)
+    with pytest.raises(ServerError, match=f"{path}: the map is 201x2"):
+        start_server("", instance_toml=path.read_text(), instance_path=path, port=0, page="editor")
+    done = subprocess.run(
+        [sys.executable, "-m", "ozomapf.cli", "edit", str(path), "--port", "0", "--no-browser"],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert done.returncode == 2 and "Traceback" not in done.stderr
+    assert done.stderr.startswith(f"ozomapf: error: {path}: the map is 201x2"), done.stderr
+
+
+def test_a_show_of_an_instance_over_the_limits_is_served_but_not_edited(tmp_path: Path) -> None:
+    toml = big_file(tmp_path).read_text()
+    with start_server('{"show": 1}', instance_toml=toml, port=0) as h:
+        assert get(h.base_url, "/api/show").json() == {"show": 1}
+        answer = get(h.base_url, "/api/instance")
+        assert answer.status == 413 and "the map is 201x2" in answer.json()["error"]["message"]

@@ -101,7 +101,9 @@ class ServerHandle:
 def _config(app: App) -> uvicorn.Config:
     """uvicorn as the server runs it: HTTP/1.1 through h11 with the deadlines and the connection
     cap of GuardedH11Protocol (ozomapf.server.protocol), no lifespan, no access log."""
-    logging.getLogger("uvicorn.error").setLevel(logging.ERROR)  # bad requests are answered, not logged
+    # Bad requests are answered, not logged; the application prints its own bugs' tracebacks, so
+    # what uvicorn would still log is a request task cancelled at shutdown (e.g. during a solve).
+    logging.getLogger("uvicorn.error").setLevel(logging.CRITICAL)
     return uvicorn.Config(
         ServerApp(app),
         http=GuardedH11Protocol,

@@ -56,6 +56,7 @@ async def solve(toml: str, semantics: str, preset: str | None) -> Solved:
         stdout=asyncio.subprocess.PIPE,
         stderr=asyncio.subprocess.PIPE,
         env=_child_env(),
+        start_new_session=True,  # Ctrl-C in the terminal stops the server, which ends the child
     )
     try:
         out, err = await asyncio.wait_for(

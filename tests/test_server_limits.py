@@ -4,14 +4,19 @@ served as before."""
 
 from __future__ import annotations
 
+import contextlib
+import json
 import random
+import socket
 import subprocess
 import sys
+import threading
+import time
 from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
-from server_http import get, post
+from server_http import ServerProcess, get, post
 
 import ozomapf
 from ozomapf.server import ServerError, limits, start_server
@@ -122,3 +127,63 @@ def test_a_show_of_an_instance_over_the_limits_is_served_but_not_edited(tmp_path
         assert get(h.base_url, "/api/show").json() == {"show": 1}
         answer = get(h.base_url, "/api/instance")
         assert answer.status == 413 and "the map is 201x2" in answer.json()["error"]["message"]
+
+
+def test_other_requests_are_served_during_a_long_solve(server, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(limits, "SOLVE_TIME_LIMIT_S", 3.0)
+    answers: list[object] = []
+    solving = threading.Thread(
+        target=lambda: answers.append(post(server.base_url, "/api/solve", {"toml": largest_instance()}))
+    )
+    solving.start()
+    try:
+        time.sleep(0.5)
+        for _ in range(5):
+            assert get(server.base_url, "/api/instance", timeout_s=1.0).json()["toml"] == SNAKE_TOML
+        assert solving.is_alive()  # the solve was under way all along
+    finally:
+        solving.join(30)
+    assert answers[0].status == 422  # type: ignore[attr-defined]
+
+
+def test_ctrl_c_during_a_solve_stops_the_server_and_its_child(tmp_path: Path) -> None:
+    path = tmp_path / "snake.toml"
+    path.write_text(SNAKE_TOML)
+    server = ServerProcess(str(path), tmp_path)
+    answers: list[object] = []
+    solving = threading.Thread(
+        target=lambda: answers.append(post(server.base_url, "/api/solve", {"toml": largest_instance()}))
+    )
+    solving.start()
+    children: list[str] = []
+    deadline = time.monotonic() + 20
+    while not children and time.monotonic() < deadline:
+        time.sleep(0.1)
+        for tasks in Path(f"/proc/{server.proc.pid}/task").glob("*/children"):
+            children += tasks.read_text().split()
+    try:
+        assert children, "no solve child started"
+        assert server.stop() == 0
+    finally:
+        solving.join(30)
+    assert "Traceback" not in server.stderr()
+    assert not [c for c in children if Path(f"/proc/{c}").exists()]
+
+
+def test_a_client_that_stops_reading_is_cut_off(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(limits, "WRITE_STALL_TIMEOUT_S", 1.0)
+    show = json.dumps({"show": "x" * 64_000_000})
+    with start_server(show, port=0) as h:
+        sock = socket.socket()
+        sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4096)
+        sock.connect(("127.0.0.1", h.port))
+        sock.sendall(b"GET /api/show HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n")
+        time.sleep(4)  # not reading: the server's writes stall, and after 1 s it gives up
+        got = 0
+        sock.settimeout(10)
+        with contextlib.suppress(ConnectionResetError):
+            while chunk := sock.recv(1 << 20):
+                got += len(chunk)
+        sock.close()
+        assert got < len(show)
+        assert get(h.base_url, "/api/state", timeout_s=1.0).status == 200

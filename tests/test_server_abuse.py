@@ -139,6 +139,24 @@ def test_json_nested_too_deep(server: ServerProcess, depth: int) -> None:
     assert_healthy(server)
 
 
+@pytest.mark.parametrize(
+    ("data", "status"),
+    [
+        (
+            b"GET /api/instance HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Big: " + b"a" * limits.MAX_HEADER_BYTES + b"\r\n\r\n",
+            431,
+        ),
+        (b"GET /api/instance HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Big: " + b"a" * 100_000, 400),
+        (b"\x16\x03\x01 not http at all\r\n\r\n", 400),
+        (b"GET /api/instance HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: -5\r\n\r\n", 400),
+    ],
+)
+def test_malformed_requests_are_refused(server: ServerProcess, data: bytes, status: int) -> None:
+    with raw_connection(server.address, data) as s:
+        assert read_until_closed(s, 5).startswith(b"HTTP/1.1 %d " % status)
+    assert_healthy(server)
+
+
 def _enough_files(n: int) -> None:
     soft, hard = resource.getrlimit(resource.RLIMIT_NOFILE)
     if soft != resource.RLIM_INFINITY and soft < n:

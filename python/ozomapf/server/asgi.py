@@ -59,7 +59,7 @@ class ServerApp:
             else:
                 response = self._static(ex)
         except ApiError as e:
-            response = self._json(ex, e.status, e.body(), close=e.status in (408, 413))
+            response = self._json(ex, e.status, e.body(), close=e.status in (408, 413, 431))
         except ClientDisconnect:
             return  # the client went away while sending its request: nobody to answer
         except Exception as e:  # a bug: the page gets an error answer, the terminal the traceback
@@ -74,6 +74,9 @@ class ServerApp:
     def _check_access(self, ex: _Exchange) -> None:
         access = self.app.access
         host = ex.headers.get("host")
+        head_bytes = len(ex.path) + len(ex.query) + sum(len(k) + len(v) + 4 for k, v in ex.headers.items())
+        if head_bytes > limits.MAX_HEADER_BYTES:
+            raise ApiError(431, "too_large", f"the request's head is over {limits.MAX_HEADER_BYTES} bytes")
         if not ex.path.startswith("/"):
             raise ApiError(400, "bad_request", "the request target must be a path")
         if not access.host_ok(host):

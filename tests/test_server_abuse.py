@@ -157,6 +157,25 @@ def test_malformed_requests_are_refused(server: ServerProcess, data: bytes, stat
     assert_healthy(server)
 
 
+def test_many_large_bodies_at_once(server: ServerProcess) -> None:
+    """60 bodies of 1 MiB of small objects (each some 25 MB once parsed) posted at once: they are
+    handled a few at a time, so the server stays well under 1 GB."""
+    n = (limits.MAX_BODY_BYTES - 2) // 3
+    raw = b"[" + b"{}," * (n - 1) + b"{}]"
+    answers: list[int] = []
+
+    def send() -> None:
+        answers.append(post(server.base_url, "/api/instance/format", raw=raw, timeout_s=120).status)
+
+    senders = [threading.Thread(target=send) for _ in range(60)]
+    for t in senders:
+        t.start()
+    for t in senders:
+        t.join(180)
+    assert answers == [400] * 60
+    assert_healthy(server)
+
+
 def _enough_files(n: int) -> None:
     soft, hard = resource.getrlimit(resource.RLIMIT_NOFILE)
     if soft != resource.RLIM_INFINITY and soft < n:

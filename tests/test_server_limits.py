@@ -57,6 +57,11 @@ def assert_the_snake_still_solves(server) -> None:
         (b'{"a": 1e16}', "out of range"),
         (b'{"a": -Infinity}', "not a JSON number"),
         (b'{"a": "\xff"}', "not JSON"),
+        (b'{"a": [9007199254740992]}', "out of range"),
+        (b'{"a": -99999999999999999999}', "the number 99999999999999999999 is out of range"),
+        (b'{"a": ' + b'{"b": [' * 9 + b"1" + b"]}" * 9 + b"}", "deeper than 16"),
+        (b"[" * 995 + b"]" * 995, "deeper than 16"),
+        (b"{not json", "not JSON"),
     ],
 )
 def test_json_beyond_the_limits_is_refused(raw: bytes, words: str) -> None:
@@ -68,7 +73,12 @@ def test_json_beyond_the_limits_is_refused(raw: bytes, words: str) -> None:
 def test_json_within_the_limits_is_read() -> None:
     deep = b"[" * 16 + b"]" * 16
     assert limits.parse_json(deep) is not None
+    alternating = b'{"a": ' + b'[{"b": ' * 7 + b"[1]" + b"}]" * 7 + b"}"
+    assert limits.parse_json(alternating) is not None
     assert limits.parse_json(b'{"t_s": 12.5, "n": 9007199254740991}') == {"t_s": 12.5, "n": 2**53 - 1}
+    # A double's 17 digits, an exponent's digits, brackets and quotes inside strings are no numbers or nesting.
+    edge = b'{"t_s": 0.30000000000000004, "x": 1e0000000000000000005, "s": "[[[[[[[[[[[[[[[[[[\\"]]"}'
+    assert limits.parse_json(edge) == {"t_s": 0.30000000000000004, "x": 1e5, "s": '[[[[[[[[[[[[[[[[[["]]'}
 
 
 def test_a_solve_out_of_memory_ends_its_child_only(server, monkeypatch: pytest.MonkeyPatch) -> None:

@@ -4,10 +4,9 @@ that returns the answer's JSON or raises `ApiError`."""
 from __future__ import annotations
 
 import json
-from collections.abc import Callable
+from collections.abc import Awaitable, Callable
+from dataclasses import dataclass
 from typing import Any
-
-from starlette.concurrency import run_in_threadpool
 
 from . import instances, limits, runs, solver
 from .app import App
@@ -16,9 +15,16 @@ from .savefile import write_atomically
 
 REMOTE_COMMANDS = ("start", "pause", "reset")
 
-#: A route: a function of the app and the request's JSON body; a coroutine function (the solve)
-#: runs on the event loop, any other in a worker thread.
+#: A route: a function of the app and the request's JSON body, run in a worker thread; it
+#: answers JSON, or `Later` work (the solve) that the event loop awaits once the body is dropped.
 Route = Callable[[App, Any], Any]
+
+
+@dataclass(frozen=True)
+class Later:
+    """What is left of a request once its body has been read: a coroutine to await for the answer."""
+
+    run: Callable[[], Awaitable[Any]]
 
 
 def get_show(app: App, _body: Any) -> Any:
@@ -94,8 +100,12 @@ def _solve_request(body: Any) -> tuple[str, str, str | None]:
     return instances.to_toml(instance), instances.check_semantics(semantics), preset or None
 
 
-async def post_solve(app: App, body: Any) -> Any:
-    toml, semantics, preset = await run_in_threadpool(_solve_request, body)
+def post_solve(app: App, body: Any) -> Later:
+    toml, semantics, preset = _solve_request(body)
+    return Later(lambda: _solve(app, toml, semantics, preset))
+
+
+async def _solve(app: App, toml: str, semantics: str, preset: str | None) -> Any:
     async with app.solving():
         solved = await solver.solve(toml, semantics, preset)
     version = app.state.set_show(solved.show_json)

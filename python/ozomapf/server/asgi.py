@@ -4,7 +4,7 @@ security headers; errors are the API's error JSON (docs/server.md)."""
 
 from __future__ import annotations
 
-import inspect
+import asyncio
 import json
 import sys
 import traceback
@@ -38,6 +38,7 @@ class _Exchange:
 class ServerApp:
     def __init__(self, app: App) -> None:
         self.app = app
+        self._handling = asyncio.Semaphore(limits.MAX_REQUESTS_HANDLED)
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] != "http":
@@ -103,14 +104,17 @@ class ServerApp:
             if known:
                 raise ApiError(405, "bad_request", f"{ex.method} is not allowed on {ex.path}")
             raise ApiError(404, "not_found", f"no API {ex.path}")
-        body = None
         if ex.method == "POST":
             raw = await _read_body(request, api.BODY_LIMITS.get(ex.path, limits.MAX_BODY_BYTES))
-            body = await run_in_threadpool(limits.parse_json, raw)
-        if inspect.iscoroutinefunction(route):
-            answer = await route(self.app, body)
+            async with self._handling:  # a parsed body can be 25 times its text: a few at a time
+                answer = await run_in_threadpool(_run_route, route, self.app, raw)
+            del raw
         else:
-            answer = await run_in_threadpool(route, self.app, body)
+            answer = await run_in_threadpool(_run_route, route, self.app, None)
+        if isinstance(answer, ApiError):
+            raise answer
+        if isinstance(answer, api.Later):
+            answer = await answer.run()
         if isinstance(answer, api.RawJson):
             return self._send(ex, 200, JSON, answer.encode())
         return self._json(ex, 200, answer)
@@ -172,6 +176,16 @@ class ServerApp:
         if status >= 400 and not self.app.quiet:
             client = scope.get("client") or ("-", 0)
             sys.stderr.write(f'{client[0]} "{ex.method} {ex.path}" {status}\n')
+
+
+def _run_route(route: api.Route, app: App, raw: bytes | None) -> Any:
+    """A route on the request's JSON body (None for a GET), in a worker thread. An error comes
+    back as a value without its traceback: the traceback's frames hold the parsed body, and the
+    worker thread would keep its last error (and so the body) until its next call."""
+    try:
+        return route(app, None if raw is None else limits.parse_json(raw))
+    except ApiError as e:
+        return e.with_traceback(None)
 
 
 async def _read_body(request: Request, limit: int) -> bytes:

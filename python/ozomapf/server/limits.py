@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from typing import Any
 
 from .errors import ApiError
@@ -23,6 +24,9 @@ MAX_STATE_BYTES = 16 * 1024
 #: A body declared or sent beyond its limit is read and dropped up to this many bytes before the
 #: 413 answer, so that the client sees the answer rather than a reset; beyond it the connection closes.
 MAX_DRAINED_BYTES = 16 * 1024 * 1024
+#: Requests whose JSON is parsed and handled at once (the rest wait their turn with their bodies as
+#: text): a 1 MiB body of small objects is some 25 MB of Python objects.
+MAX_REQUESTS_HANDLED = 4
 MAX_JSON_DEPTH = 16
 #: Numbers in JSON bodies: whole numbers within JavaScript's safe range, finite decimals within +-1e15.
 MAX_JSON_INT = 2**53 - 1
@@ -52,16 +56,10 @@ class _NumberOutOfRange(ValueError):
     pass
 
 
-def _int(text: str) -> int:
-    if len(text.lstrip("-")) > 16 or abs(int(text)) > MAX_JSON_INT:
-        raise _NumberOutOfRange(f"the number {text[:24]}{'...' if len(text) > 24 else ''} is out of range")
-    return int(text)
-
-
 def _float(text: str) -> float:
     value = float(text)
     if not math.isfinite(value) or abs(value) > MAX_JSON_FLOAT:
-        raise _NumberOutOfRange(f"the number {text[:24]} is out of range")
+        raise _NumberOutOfRange(f"the number {text[:24]} is out of range (at most {MAX_JSON_FLOAT:g} in size)")
     return value
 
 
@@ -69,34 +67,79 @@ def _constant(text: str) -> Any:
     raise _NumberOutOfRange(f"{text} is not a JSON number")
 
 
+# The checks on the text run at C speed (a Python hook per number or a walk of the parsed value
+# takes seconds for a 1 MiB body of small items on a busy machine).
+_STRING = re.compile(rb'"[^"\\]*(?:\\.[^"\\]*)*"')
+_INT_DIGITS = len(str(MAX_JSON_INT))
+_DIGITS = re.compile(rb"\d{%d,}" % _INT_DIGITS)
+_BRACKETS = bytes.maketrans(b"{}", b"[]")
+_NOT_BRACKETS = bytes(c for c in range(256) if c not in b"[]{}")
+
+
 def parse_json(raw: bytes) -> Any:
     """A request body as JSON within the limits on nesting and numbers."""
     try:
-        value = json.loads(raw.decode("utf-8"), parse_int=_int, parse_float=_float, parse_constant=_constant)
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise ApiError(400, "bad_request", f"the request body is not JSON: {e}") from None
+    bare = _STRING.sub(b'""', raw)
+    edge = False
+    for run in _DIGITS.finditer(bare):
+        if not _whole_number(bare, run.start(), run.end()):
+            continue
+        if run.end() - run.start() > _INT_DIGITS:
+            number = run.group().decode()
+            shown = number if len(number) <= 24 else f"{number[:24]}..."
+            raise ApiError(400, "bad_request", f"the number {shown} is out of range (at most {MAX_JSON_INT} in size)")
+        edge = True
+    try:
+        value = json.loads(text, parse_float=_float, parse_constant=_constant)
     except _NumberOutOfRange as e:
-        raise ApiError(400, "bad_request", f"{e} (at most {MAX_JSON_INT} in size)") from None
+        raise ApiError(400, "bad_request", str(e)) from None
     except RecursionError:
         raise ApiError(400, "bad_request", f"the JSON is nested deeper than {MAX_JSON_DEPTH} levels") from None
-    except (UnicodeDecodeError, json.JSONDecodeError) as e:
+    except ValueError as e:
         raise ApiError(400, "bad_request", f"the request body is not JSON: {e}") from None
-    if _depth(value) > MAX_JSON_DEPTH:
+    if _deeper_than(bare, MAX_JSON_DEPTH):
         raise ApiError(400, "bad_request", f"the JSON is nested deeper than {MAX_JSON_DEPTH} levels")
+    if edge and not _within_int_range(value):
+        raise ApiError(400, "bad_request", f"a whole number is out of range (at most {MAX_JSON_INT} in size)")
     return value
 
 
-def _depth(value: Any) -> int:
-    """How deep lists and objects nest (a scalar: 0), without recursion."""
-    deepest = 0
-    todo: list[tuple[Any, int]] = [(value, 1)]
+def _whole_number(bare: bytes, start: int, end: int) -> bool:
+    """Whether the digits at start:end are a whole number, not a fraction's or exponent's digits."""
+    before = bare[start - 1 : start] if start > 0 else b""
+    if before == b"-":
+        before = bare[start - 2 : start - 1] if start > 1 else b""
+    return before not in (b".", b"e", b"E", b"+", b"-") and bare[end : end + 1] not in (b".", b"e", b"E")
+
+
+def _deeper_than(bare: bytes, depth: int) -> bool:
+    """Whether valid JSON text (its strings emptied) nests lists and objects deeper than `depth`:
+    with every bracket made `[` or `]`, each pass removes the innermost pairs, so a structure of
+    depth d is gone after d passes."""
+    brackets = bare.translate(_BRACKETS, _NOT_BRACKETS)
+    for _ in range(depth):
+        if not brackets:
+            return False
+        brackets = brackets.replace(b"[]", b"")
+    return bool(brackets)
+
+
+def _within_int_range(value: Any) -> bool:
+    """Whole numbers of as many digits as MAX_JSON_INT may still be over it; few such numbers are
+    sent, so only a body that has one is walked (no recursion: the depth is checked already)."""
+    todo = [value]
     while todo:
-        v, d = todo.pop()
-        children = v.values() if isinstance(v, dict) else v if isinstance(v, list) else None
-        if children is None:
-            continue
-        deepest = max(deepest, d)
-        if d <= MAX_JSON_DEPTH:
-            todo.extend((c, d + 1) for c in children)
-    return deepest
+        v = todo.pop()
+        if isinstance(v, dict):
+            todo.extend(v.values())
+        elif isinstance(v, list):
+            todo.extend(v)
+        elif isinstance(v, int) and not isinstance(v, bool) and abs(v) > MAX_JSON_INT:
+            return False
+    return True
 
 
 def check_side(value: Any, key: str) -> int:

@@ -32,6 +32,7 @@ class _Exchange:
     path: str
     query: str
     headers: dict[str, str]
+    head_bytes: int
     set_cookie: bool = False
 
 
@@ -49,6 +50,9 @@ class ServerApp:
             path=scope["raw_path"].decode("latin-1"),
             query=scope["query_string"].decode("latin-1"),
             headers={k.decode("latin-1"): v.decode("latin-1") for k, v in scope["headers"]},
+            head_bytes=len(scope["raw_path"])
+            + len(scope["query_string"])
+            + sum(len(k) + len(v) + 4 for k, v in scope["headers"]),
         )
         try:
             self._check_access(ex)
@@ -75,8 +79,7 @@ class ServerApp:
     def _check_access(self, ex: _Exchange) -> None:
         access = self.app.access
         host = ex.headers.get("host")
-        head_bytes = len(ex.path) + len(ex.query) + sum(len(k) + len(v) + 4 for k, v in ex.headers.items())
-        if head_bytes > limits.MAX_HEADER_BYTES:
+        if ex.head_bytes > limits.MAX_HEADER_BYTES:
             raise ApiError(431, "too_large", f"the request's head is over {limits.MAX_HEADER_BYTES} bytes")
         if not ex.path.startswith("/"):
             raise ApiError(400, "bad_request", "the request target must be a path")

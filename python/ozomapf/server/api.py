@@ -4,18 +4,27 @@ that returns the answer's JSON or raises `ApiError`."""
 from __future__ import annotations
 
 import json
-from collections.abc import Callable
+from collections.abc import Awaitable, Callable
+from dataclasses import dataclass
 from typing import Any
 
-from . import instances, runs
+from . import instances, limits, runs, solver
 from .app import App
 from .errors import ApiError
 from .savefile import write_atomically
 
 REMOTE_COMMANDS = ("start", "pause", "reset")
-MAX_STATE_BYTES = 16 * 1024
 
+#: A route: a function of the app and the request's JSON body, run in a worker thread; it
+#: answers JSON, or `Later` work (the solve) that the event loop awaits once the body is dropped.
 Route = Callable[[App, Any], Any]
+
+
+@dataclass(frozen=True)
+class Later:
+    """What is left of a request once its body has been read: a coroutine to await for the answer."""
+
+    run: Callable[[], Awaitable[Any]]
 
 
 def get_show(app: App, _body: Any) -> Any:
@@ -79,7 +88,8 @@ def post_format(_app: App, body: Any) -> Any:
     return {"toml": instances.to_toml(instances.from_editor(_object(body).get("instance")))}
 
 
-def post_solve(app: App, body: Any) -> Any:
+def _solve_request(body: Any) -> tuple[str, str, str | None]:
+    """What to solve: the instance as native TOML (checked against the limits), semantics, preset."""
     instance = _instance_from_body(body)
     semantics = _object(body).get("semantics", instances.DEFAULT_SEMANTICS)
     if not isinstance(semantics, str):
@@ -87,8 +97,17 @@ def post_solve(app: App, body: Any) -> Any:
     preset = _object(body).get("preset")
     if preset is not None and not isinstance(preset, str):
         raise ApiError(400, "bad_request", "'preset' must be a string")
-    with app.solve_lock:
-        solved = instances.solve_show(instance, semantics, preset or None)
+    return instances.to_toml(instance), instances.check_semantics(semantics), preset or None
+
+
+def post_solve(app: App, body: Any) -> Later:
+    toml, semantics, preset = _solve_request(body)
+    return Later(lambda: _solve(app, toml, semantics, preset))
+
+
+async def _solve(app: App, toml: str, semantics: str, preset: str | None) -> Any:
+    async with app.solving():
+        solved = await solver.solve(toml, semantics, preset)
     version = app.state.set_show(solved.show_json)
     app.hub.publish("show", {"version": version})
     meta = json.dumps({"cost": solved.cost, "makespan": solved.makespan, "semantics": semantics, "version": version})
@@ -140,4 +159,4 @@ POST_ROUTES: dict[str, Route] = {
     "/api/runs": runs.post_run,
 }
 
-BODY_LIMITS = {"/api/state": MAX_STATE_BYTES}
+BODY_LIMITS = {"/api/state": limits.MAX_STATE_BYTES}

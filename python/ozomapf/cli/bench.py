@@ -33,10 +33,10 @@ from ozomapf import _core
 
 from .common import (
     EXIT_OK,
+    K_ROBUST,
     CliError,
     add_command,
     add_semantics_option,
-    non_negative_int,
     seconds,
     write_output,
 )
@@ -115,7 +115,7 @@ def add_solver_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--objective", choices=["soc", "makespan"], default="soc", help="what to minimise (default soc)")
     p.add_argument(
         "--k-robust",
-        type=non_negative_int,
+        type=K_ROBUST,
         default=0,
         metavar="K",
         help="K-robust plans: no two agents at one tile within K steps of each other (default 0)",

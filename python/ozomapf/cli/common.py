@@ -4,9 +4,9 @@ plan (INSTANCE, --plan, --scen, --agents, --size, --semantics), and atomic file 
 from __future__ import annotations
 
 import argparse
-import os
+import math
 import sys
-import tempfile
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -73,54 +73,172 @@ def size_arg(text: str) -> tuple[int, int]:
         raise argparse.ArgumentTypeError(str(e)) from None
 
 
-def positive_int(text: str) -> int:
+#: The largest count a whole-number option takes unless it says otherwise (and what fits the
+#: core's 32-bit counts).
+MAX_COUNT = 2**31 - 1
+#: Seeds and run indices are 64-bit in the simulator and the solvers.
+MAX_SEED = 2**64 - 1
+#: The largest number of seconds an option takes (about 31 years: no limit in practice, but a
+#: number the solvers' clocks can hold).
+MAX_SECONDS = 1e9
+
+
+def _whole(text: str) -> int:
     try:
-        v = int(text)
+        return int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a whole number, not {text!r}") from None
+
+
+def int_in(lo: int, hi: int) -> Callable[[str], int]:
+    """An argparse type: a whole number from ``lo`` to ``hi``."""
+
+    def parse(text: str) -> int:
+        v = _whole(text)
+        if not lo <= v <= hi:
+            shown = text if len(text) <= 40 else text[:37] + "..."
+            raise argparse.ArgumentTypeError(f"expected a whole number from {lo} to {hi}, not {shown}")
+        return v
+
+    parse.__name__ = f"int_from_{lo}_to_{hi}"
+    return parse
+
+
+def positive_int(text: str) -> int:
+    v = _whole(text)
     if v < 1:
         raise argparse.ArgumentTypeError(f"expected a number of at least 1, not {v}")
+    if v > MAX_COUNT:
+        raise argparse.ArgumentTypeError(f"expected a number of at most {MAX_COUNT}, not {text[:40]}")
     return v
 
 
 def non_negative_int(text: str) -> int:
-    try:
-        v = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number, not {text!r}") from None
+    v = _whole(text)
     if v < 0:
         raise argparse.ArgumentTypeError(f"expected a number of at least 0, not {v}")
+    if v > MAX_COUNT:
+        raise argparse.ArgumentTypeError(f"expected a number of at most {MAX_COUNT}, not {text[:40]}")
     return v
 
 
-def seconds(text: str) -> float:
+#: --seed and --run-index: 0 to 2^64 - 1.
+seed_int = int_in(0, MAX_SEED)
+#: --port: 0 (any free port) to 65535.
+port_int = int_in(0, 65535)
+#: --runs: the runs per plan of the twin's commands.
+RUNS = int_in(1, 1_000_000)
+#: --threads.
+THREADS = int_in(1, 1024)
+#: --k-robust: k steps of robustness (far beyond any plan's makespan on a display).
+K_ROBUST = int_in(0, 10_000)
+
+
+def _number(text: str, what: str) -> float:
     try:
-        v = float(text)
+        return float(text)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number of seconds, not {text!r}") from None
-    if not v > 0 or v == float("inf"):
-        raise argparse.ArgumentTypeError(f"expected a positive number of seconds, not {text}")
+        raise argparse.ArgumentTypeError(f"expected {what}, not {text!r}") from None
+
+
+def seconds(text: str) -> float:
+    v = _number(text, "a number of seconds")
+    if not 0 < v <= MAX_SECONDS:
+        raise argparse.ArgumentTypeError(f"expected a positive number of seconds (at most {MAX_SECONDS:g}), not {text}")
     return v
 
 
 def positive_float(text: str) -> float:
-    try:
-        v = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number, not {text!r}") from None
-    if not v > 0 or v == float("inf"):
-        raise argparse.ArgumentTypeError(f"expected a positive number, not {text}")
+    v = _number(text, "a number")
+    if not 0 < v <= MAX_SECONDS:
+        raise argparse.ArgumentTypeError(f"expected a positive number (at most {MAX_SECONDS:g}), not {text}")
     return v
 
 
+def float_in(lo: float, hi: float, *, lo_open: bool = True) -> Callable[[str], float]:
+    """An argparse type: a finite number above ``lo`` (or from ``lo`` when not ``lo_open``) and
+    at most ``hi``."""
+
+    def parse(text: str) -> float:
+        v = _number(text, "a number")
+        ok = (lo < v if lo_open else lo <= v) and v <= hi
+        if not ok:
+            low = f"above {lo:g}" if lo_open else f"from {lo:g}"
+            raise argparse.ArgumentTypeError(f"expected a number {low} to {hi:g}, not {text}")
+        return v
+
+    parse.__name__ = f"number_to_{hi:g}"
+    return parse
+
+
+#: --scale of a display profile: a tile from 1/100 to 10 times the profile's.
+SCALE = float_in(0.01, 10.0, lo_open=False)
+#: --fps of a video.
+FPS = float_in(0.0, 240.0)
+#: --px-per-mm of a rendering.
+PX_PER_MM = float_in(0.0, 50.0)
+
+
+def finite_float(text: str) -> float:
+    v = _number(text, "a number")
+    if not math.isfinite(v) or abs(v) > MAX_SECONDS:
+        raise argparse.ArgumentTypeError(f"expected a finite number (at most {MAX_SECONDS:g} either way), not {text}")
+    return v
+
+
+def read_user_text(path: str, what: str = "file") -> str:
+    """The UTF-8 text of a file the user named; an error names the file (exit 2)."""
+    try:
+        data = Path(path).read_bytes()
+    except IsADirectoryError:
+        raise CliError(f"{path}: is a folder, not a {what}") from None
+    except OSError as e:
+        raise CliError(f"{path}: {e.strerror or e}") from None
+    try:
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        hint = " (it looks like UTF-16: save it as UTF-8)" if data[:2] in (b"\xff\xfe", b"\xfe\xff") else ""
+        raise CliError(f"{path}: not a UTF-8 text {what} (byte {e.start}){hint}") from None
+    if "\x00" in text:
+        raise CliError(f"{path}: not a text {what} (it holds NUL bytes)")
+    return text.removeprefix("\ufeff")
+
+
+def _tiny_show(profile_toml: str | None = None, preset: str | None = None) -> str:
+    """A one-robot, one-tile show: compiling it checks a profile or a preset on its own."""
+    tiny = Instance(1, 1, [("a1", (0, 0), (0, 0))])
+    text: str = ozomapf._core.compile_show(tiny, Plan([[(0, 0)]]), profile_toml=profile_toml, preset=preset)
+    return text
+
+
+def preset_name(text: str) -> str:
+    """An argparse type: the name of a display profile preset."""
+    try:
+        _tiny_show(preset=text)
+    except ValueError as e:
+        raise argparse.ArgumentTypeError(str(e)) from None
+    return text
+
+
+def profile_error(e: InputError, profile_path: str) -> CliError:
+    """An error about the profile the user gave, naming the file (the core calls it ``profile``)."""
+    where = f"{profile_path}:{e.line}" if e.line else profile_path
+    return CliError(f"{where}: {e.message or e}")
+
+
 def profile_text(args: argparse.Namespace) -> str | None:
-    """The text of the display profile file --profile names, if any."""
+    """The text of the display profile file --profile names, if any, checked (an error names
+    the file, the line and the key)."""
     if args.profile is None:
         return None
+    text = read_user_text(args.profile, "display profile")
     try:
-        return Path(args.profile).read_text(encoding="utf-8")
-    except OSError as e:
-        raise CliError(f"{args.profile}: {e.strerror or e}") from None
+        _tiny_show(profile_toml=text)
+    except InputError as e:
+        raise profile_error(e, args.profile) from None
+    except ValueError as e:
+        raise CliError(f"{args.profile}: {e}") from None
+    return text
 
 
 INSTANCE_HELP = (
@@ -276,33 +394,35 @@ def plan_or_solve(args: argparse.Namespace) -> Chosen:
 
 
 def write_output(path: str | None, text: str) -> None:
-    """Writes ``text`` to ``path`` atomically (a temporary file beside it, then a rename), or to
-    stdout when ``path`` is None or ``-``."""
+    """Writes ``text`` (ending in a newline) to ``path`` atomically (:mod:`ozomapf.server.savefile`:
+    the file's mode kept, a symlink written through), or to stdout when ``path`` is None or
+    ``-``. An error names ``path`` (exit 2)."""
+    if text and not text.endswith("\n"):
+        text += "\n"
     if path is None or path == "-":
-        sys.stdout.write(text)
-        if text and not text.endswith("\n"):
-            sys.stdout.write("\n")
-        sys.stdout.flush()
+        write_stdout(text)
         return
-    target = Path(path)
-    if target.exists() and not target.is_file():
-        # /dev/null, a named pipe, ...: never replace those, write into them.
-        with target.open("w", encoding="utf-8") as f:
-            f.write(text if not text or text.endswith("\n") else text + "\n")
-        return
-    directory = target.parent if str(target.parent) else Path(".")
-    if not directory.is_dir():
-        raise CliError(f"{path}: the folder {directory} does not exist")
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=directory)
+    write_file(path, text)
+
+
+def write_stdout(text: str) -> None:
+    """Writes ``text`` to stdout and flushes it; an output that cannot take it (a full disk) is
+    a :class:`CliError` naming standard output. A closed pipe (``| head``) is left to the caller."""
     try:
-        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as f:
-            f.write(text)
-            if text and not text.endswith("\n"):
-                f.write("\n")
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # as a plain open() would make it
-        os.replace(tmp, target)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
+        sys.stdout.write(text)
+        sys.stdout.flush()
+    except BrokenPipeError:
         raise
+    except OSError as e:
+        raise CliError(f"cannot write to standard output: {e.strerror or e}") from None
+
+
+def write_file(path: str | Path, data: str | bytes) -> None:
+    """Writes ``data`` to the file ``path`` atomically; a :class:`CliError` naming ``path``
+    when it cannot be written."""
+    from ozomapf.server.savefile import SaveError, write_atomically
+
+    try:
+        write_atomically(path, data)
+    except SaveError as e:
+        raise CliError(str(e)) from None

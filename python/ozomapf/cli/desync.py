@@ -12,7 +12,7 @@ from typing import Any
 import ozomapf
 
 from .. import _core
-from .common import CliError, add_command, non_negative_int, positive_int, write_output
+from .common import RUNS, CliError, add_command, seed_int, write_output
 from .program import solve_with_rotations
 
 #: The study's five maps (the paper's kinds), by name: ``desync-grid`` etc.
@@ -146,8 +146,8 @@ def register(subparsers: Any) -> None:
         metavar="INSTANCE",
         help="study maps (desync-grid, ...) or any instance (default: the five study maps)",
     )
-    p.add_argument("--runs", type=positive_int, default=10, help="runs per map (default 10)")
-    p.add_argument("--seed", type=non_negative_int, default=0, help="seed of the noise (default 0)")
+    p.add_argument("--runs", type=RUNS, default=10, help="runs per map (default 10)")
+    p.add_argument("--seed", type=seed_int, default=0, help="seed of the noise (default 0)")
     p.add_argument("--noise", choices=["default", "off"], default="default", help="noise preset (default: default)")
     p.add_argument("--json", metavar="FILE", help="write the study as JSON")
     p.add_argument("--plot", metavar="FILE.png", help="write a bar chart")

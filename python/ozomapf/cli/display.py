@@ -6,26 +6,35 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import ozomapf
-from ozomapf import Instance, Plan, _core
+from ozomapf import InputError, Instance, Plan, _core
 
 from .common import (
     EXIT_FAIL,
     EXIT_OK,
+    FPS,
+    PX_PER_MM,
+    SCALE,
     CliError,
     add_command,
     add_instance_options,
+    finite_float,
     load_instance_from_args,
     note,
     plan_or_solve,
+    port_int,
     positive_float,
+    preset_name,
+    profile_error,
     profile_text,
     warn,
+    write_file,
 )
 
 #: The server's fixed default port: the page's origin stays the same between runs, so the
@@ -69,11 +78,13 @@ def _add_show_source(p: argparse.ArgumentParser) -> None:
     )
     g = p.add_argument_group("show options")
     g.add_argument("--profile", metavar="FILE", help="a display profile (TOML, see docs/profile.md)")
-    g.add_argument("--preset", metavar="NAME", help="a profile preset: prototype, large, xlarge, manual")
+    g.add_argument(
+        "--preset", metavar="NAME", type=preset_name, help="a profile preset: prototype, large, xlarge, manual"
+    )
     g.add_argument(
         "--scale",
         metavar="F",
-        type=positive_float,
+        type=SCALE,
         help="scale the profile's tile (and step time with it) by F, e.g. 0.8 to fit a small screen",
     )
     g.add_argument("--allow-invalid", action="store_true", help="show a plan that fails validation, with its conflicts")
@@ -107,16 +118,72 @@ def compile_show(
     preset: str | None = None,
     scale: float | None = None,
     allow_invalid: bool = False,
+    profile_path: str | None = None,
 ) -> str:
     """The show JSON of a plan (``ozomapf._core.compile_show``), with the profile scaled by
-    ``scale`` when given."""
-    text: str = _core.compile_show(
-        instance, plan, profile_toml=profile_toml, preset=preset, allow_invalid=allow_invalid
-    )
+    ``scale`` when given. A plan that cannot be drawn (even with ``allow_invalid``: a robot that
+    jumps) is a :class:`CliError` with exit 1; a profile that does not work, exit 2, naming
+    ``profile_path`` or the --scale option."""
+    text = _compile(instance, plan, profile_toml, preset, allow_invalid, profile_path or "profile")
     if scale is not None and abs(scale - 1.0) > 1e-12:
-        toml_text = _scaled_profile_toml(json.loads(text), scale)
-        text = _core.compile_show(instance, plan, profile_toml=toml_text, preset=None, allow_invalid=allow_invalid)
+        show = json.loads(text)
+        try:
+            text = _core.compile_show(
+                instance, plan, profile_toml=_scaled_profile_toml(show, scale), preset=None, allow_invalid=allow_invalid
+            )
+        except InputError as e:
+            raise CliError(f"--scale {scale:g}: {e.message}{_scale_hint(instance, plan, show, scale)}") from None
     return text
+
+
+def _compile(
+    instance: Instance,
+    plan: Plan,
+    profile_toml: str | None,
+    preset: str | None,
+    allow_invalid: bool,
+    profile_path: str,
+) -> str:
+    try:
+        text: str = _core.compile_show(
+            instance, plan, profile_toml=profile_toml, preset=preset, allow_invalid=allow_invalid
+        )
+    except InputError as e:
+        raise profile_error(e, profile_path) from None
+    except ValueError as e:
+        if preset is not None and str(e).startswith("unknown preset"):
+            raise CliError(f"--preset {preset}: {e}") from None
+        raise CliError(str(e), EXIT_FAIL) from None
+    return text
+
+
+def _scale_works(instance: Instance, plan: Plan, show: dict[str, Any], factor: float) -> bool:
+    try:
+        _core.compile_show(instance, plan, profile_toml=_scaled_profile_toml(show, factor), allow_invalid=True)
+    except ValueError:
+        return False
+    return True
+
+
+def _scale_hint(instance: Instance, plan: Plan, show: dict[str, Any], factor: float) -> str:
+    """The nearest scale (two decimals) that gives a valid profile, found by bisection between
+    ``factor`` and 1 (the profile as it is works)."""
+    works, fails = 1.0, factor
+    for _ in range(30):
+        mid = (works + fails) / 2
+        if _scale_works(instance, plan, show, mid):
+            works = mid
+        else:
+            fails = mid
+        if abs(works - fails) < 1e-4:
+            break
+    if factor < 1.0:
+        nearest = math.ceil(works * 100 - 1e-9) / 100
+        if not _scale_works(instance, plan, show, nearest):
+            nearest = math.ceil(works * 100 + 1) / 100
+        return f"; the smallest scale that works for this profile is --scale {nearest:g}"
+    nearest = math.floor(works * 100 + 1e-9) / 100
+    return f"; the largest scale that works for this profile is --scale {nearest:g}"
 
 
 def load_and_compile(args: argparse.Namespace) -> Compiled:
@@ -142,6 +209,7 @@ def load_and_compile(args: argparse.Namespace) -> Compiled:
         preset=args.preset,
         scale=args.scale,
         allow_invalid=args.allow_invalid,
+        profile_path=args.profile,
     )
     return Compiled(show_json, instance, plan, semantics)
 
@@ -155,7 +223,7 @@ def _add_server_options(p: argparse.ArgumentParser) -> None:
     )
     g.add_argument(
         "--port",
-        type=int,
+        type=port_int,
         default=DEFAULT_PORT,
         help="port; keep the default so the browser finds its calibration again (0: any free port)",
     )
@@ -202,12 +270,7 @@ def run_demo(args: argparse.Namespace) -> int:
 
 
 def _write_bytes_atomic(path: Path, data: bytes) -> None:
-    directory = path.parent if str(path.parent) else Path(".")
-    if not directory.is_dir():
-        raise CliError(f"{path}: the folder {directory} does not exist")
-    tmp = directory / f".{path.name}.tmp"
-    tmp.write_bytes(data)
-    tmp.replace(path)
+    write_file(path, data)
 
 
 def run_export_show(args: argparse.Namespace) -> int:
@@ -302,6 +365,7 @@ def run_export_map(args: argparse.Namespace) -> int:
         preset=args.preset,
         scale=args.scale,
         allow_invalid=True,
+        profile_path=args.profile,
     )
     try:
         if kind == ".svg":
@@ -342,8 +406,10 @@ def register(subparsers: Any) -> None:
     p.add_argument("--sim", action="store_true", help="simulated robots drive on the page (the digital twin)")
     g = p.add_argument_group("show options")
     g.add_argument("--profile", metavar="FILE", help="a display profile (TOML)")
-    g.add_argument("--preset", metavar="NAME", help="a profile preset: prototype, large, xlarge, manual")
-    g.add_argument("--scale", metavar="F", type=positive_float, help="scale the profile's tile by F")
+    g.add_argument(
+        "--preset", metavar="NAME", type=preset_name, help="a profile preset: prototype, large, xlarge, manual"
+    )
+    g.add_argument("--scale", metavar="F", type=SCALE, help="scale the profile's tile by F")
     _add_server_options(p)
     p.set_defaults(run=run_demo)
 
@@ -374,11 +440,9 @@ def register(subparsers: Any) -> None:
     )
     _add_show_source(p)
     p.add_argument("-o", "--output", required=True, metavar="FILE", help="frame.png, show.mp4 or show.gif")
-    p.add_argument("--time", type=float, metavar="T", help="plan time of the frame in seconds (for .png)")
-    p.add_argument(
-        "--px-per-mm", type=positive_float, metavar="P", help="pixels per mm (default 4 for .png, 2 for videos)"
-    )
-    p.add_argument("--fps", type=positive_float, default=25.0, help="frames per second of a video")
+    p.add_argument("--time", type=finite_float, metavar="T", help="plan time of the frame in seconds (for .png)")
+    p.add_argument("--px-per-mm", type=PX_PER_MM, metavar="P", help="pixels per mm (default 4 for .png, 2 for videos)")
+    p.add_argument("--fps", type=FPS, default=25.0, help="frames per second of a video")
     p.add_argument("--mode", choices=MODES, default="robot", help="what the page draws")
     p.add_argument("--rotate", action="store_true", help="turn the map by 90 degrees")
     p.set_defaults(run=run_render)
@@ -395,8 +459,10 @@ def register(subparsers: Any) -> None:
     g = p.add_argument_group("map options")
     g.add_argument("-o", "--output", required=True, metavar="FILE", help="map.svg or map.pdf")
     g.add_argument("--profile", metavar="FILE", help="a display profile (TOML)")
-    g.add_argument("--preset", metavar="NAME", help="a profile preset: prototype, large, xlarge, manual")
-    g.add_argument("--scale", metavar="F", type=positive_float, help="scale the profile's tile by F")
+    g.add_argument(
+        "--preset", metavar="NAME", type=preset_name, help="a profile preset: prototype, large, xlarge, manual"
+    )
+    g.add_argument("--scale", metavar="F", type=SCALE, help="scale the profile's tile by F")
     g.add_argument("--no-labels", action="store_true", help="only the map: no agent names or arrows")
     g.add_argument(
         "--style",

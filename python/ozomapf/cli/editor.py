@@ -8,7 +8,7 @@ from typing import Any
 
 import ozomapf
 
-from .common import EXIT_OK, CliError, add_command, add_instance_options, load_instance_from_args, note
+from .common import EXIT_OK, CliError, add_command, add_instance_options, load_instance_from_args, note, port_int
 
 DEFAULT_HOST = "127.0.0.1"
 #: The display page's port too: a display opened from the editor finds its calibration again.
@@ -48,7 +48,7 @@ def register(subparsers: Any) -> None:
         default=DEFAULT_HOST,
         help="bind address; another than loopback (e.g. 0.0.0.0 to edit from a tablet) needs the printed token",
     )
-    g.add_argument("--port", type=int, default=DEFAULT_PORT, help="port (0: any free port)")
+    g.add_argument("--port", type=port_int, default=DEFAULT_PORT, help="port (0: any free port)")
     g.add_argument("--no-browser", action="store_true", help="do not open a browser")
     p.set_defaults(run=run)
 

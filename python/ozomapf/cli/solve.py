@@ -17,9 +17,9 @@ from .common import (
     add_instance_options,
     add_semantics_option,
     load_instance_from_args,
-    non_negative_int,
     note,
     seconds,
+    seed_int,
     write_output,
 )
 
@@ -53,9 +53,7 @@ def register(subparsers: Any) -> None:
     add_instance_options(p)
     add_semantics_option(p)
     p.add_argument("--time-limit", metavar="S", type=seconds, help="give up after S seconds (default: no limit)")
-    p.add_argument(
-        "--seed", metavar="N", type=non_negative_int, default=0, help="breaks ties where the solver randomises"
-    )
+    p.add_argument("--seed", metavar="N", type=seed_int, default=0, help="breaks ties where the solver randomises")
     p.add_argument("--format", choices=ozomapf.plan_format_names(), default="json", help="plan format to write")
     p.add_argument(
         "--rotations",

@@ -20,17 +20,22 @@ from ozomapf.twin.replay import show_with_replay
 from .common import (
     EXIT_FAIL,
     EXIT_OK,
+    FPS,
+    PX_PER_MM,
+    RUNS,
+    THREADS,
     CliError,
     add_command,
     add_instance_options,
     load_instance_from_args,
     load_with_plan,
-    non_negative_int,
     note,
     plan_or_solve,
+    port_int,
     positive_float,
-    positive_int,
+    preset_name,
     profile_text,
+    seed_int,
     warn,
     write_output,
 )
@@ -70,13 +75,13 @@ REPORT_EXAMPLES = """
 
 def _add_profile_options(g: argparse._ArgumentGroup) -> None:
     g.add_argument("--profile", metavar="FILE", help="a display profile (TOML, see docs/profile.md)")
-    g.add_argument("--preset", metavar="NAME", help="a profile preset: prototype, large, xlarge, manual")
+    g.add_argument("--preset", metavar="NAME", type=preset_name, help="preset: prototype, large, xlarge, manual")
     g.add_argument("--time-limit", metavar="S", type=positive_float, default=60.0, help="when solving: time limit (s)")
 
 
 def _add_sim_options(p: argparse.ArgumentParser) -> argparse._ArgumentGroup:
     g = p.add_argument_group("simulation options")
-    g.add_argument("--seed", type=non_negative_int, default=0, help="seed of the noise")
+    g.add_argument("--seed", type=seed_int, default=0, help="seed of the noise")
     g.add_argument(
         "--noise",
         metavar="off|default|FILE",
@@ -534,17 +539,17 @@ def register(subparsers: Any) -> None:
     p.add_argument("--semantics", choices=ozomapf.SEMANTICS, default=None, help="standard or m2u (default: standard)")
     _add_profile_options(p.add_argument_group("show options"))
     g = _add_sim_options(p)
-    g.add_argument("--run-index", type=non_negative_int, default=0, help="which run of the seed (as in experiment)")
+    g.add_argument("--run-index", type=seed_int, default=0, help="which run of the seed (as in experiment)")
     g.add_argument("--json", metavar="FILE", help="write the run (outcome, final poses, trace) as JSON ('-': stdout)")
     _add_runlog_option(g, optional=True)
     r = p.add_argument_group("replay")
     r.add_argument("--replay", action="store_true", help="serve the display page with the simulated robots drawn")
     r.add_argument("--host", default="127.0.0.1", help="bind address of the replay server")
-    r.add_argument("--port", type=int, default=DEFAULT_PORT, help="port of the replay server (0: any free port)")
+    r.add_argument("--port", type=port_int, default=DEFAULT_PORT, help="port of the replay server (0: any free port)")
     r.add_argument("--no-browser", action="store_true", help="do not open a browser")
     r.add_argument("--video", metavar="FILE", help="film the replay as .mp4 or .gif (headless Chromium)")
-    r.add_argument("--fps", type=positive_float, default=10.0, help="frames per second of --video")
-    r.add_argument("--px-per-mm", type=positive_float, default=2.0, help="scale of --video")
+    r.add_argument("--fps", type=FPS, default=10.0, help="frames per second of --video")
+    r.add_argument("--px-per-mm", type=PX_PER_MM, default=2.0, help="scale of --video")
     p.set_defaults(run=run_simulate)
 
     p = add_command(
@@ -566,10 +571,10 @@ def register(subparsers: Any) -> None:
     )
     add_instance_options(p, instance=False)
     p.add_argument("--semantics", choices=("both", *ozomapf.SEMANTICS), default="both", help="which plans")
-    p.add_argument("--runs", type=positive_int, default=32, help="runs per plan")
+    p.add_argument("--runs", type=RUNS, default=32, help="runs per plan")
     _add_profile_options(p.add_argument_group("show options"))
     g = _add_sim_options(p)
-    g.add_argument("--threads", type=positive_int, help="threads (default: all cores)")
+    g.add_argument("--threads", type=THREADS, help="threads (default: all cores)")
     o = p.add_argument_group("output")
     o.add_argument("--json", metavar="FILE", help="write the rows and what made them as JSON ('-': stdout)")
     o.add_argument("--plot", metavar="FILE.png", help="the plot (default: beside --json, else experiment.png)")

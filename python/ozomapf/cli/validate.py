@@ -11,12 +11,12 @@ import ozomapf
 from .common import (
     EXIT_FAIL,
     EXIT_OK,
+    K_ROBUST,
     CliError,
     add_command,
     add_instance_options,
     add_semantics_option,
     load_with_plan,
-    non_negative_int,
     resolve_semantics,
 )
 
@@ -54,7 +54,7 @@ def register(subparsers: Any) -> None:
     p.add_argument(
         "--k-robust",
         metavar="K",
-        type=non_negative_int,
+        type=K_ROBUST,
         default=0,
         help="also require K-robustness: no agent enters a tile within K steps after another left it",
     )

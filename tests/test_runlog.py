@@ -209,3 +209,40 @@ def test_a_killed_writer_loses_no_committed_record(tmp_path: Path, attempt: int)
     with RunLog(path) as log:
         log.add(RunRecord(plan="after", kind="physical", outcome="success"))
         assert log.records(plan="after")
+
+
+def test_a_folder_is_not_a_run_log(tmp_path: Path) -> None:
+    with pytest.raises(RunLogError, match="is a folder"):
+        RunLog(tmp_path)
+
+
+def test_a_locked_run_log_waits_as_long_as_told_then_says_so(tmp_path: Path) -> None:
+    """Another writer holds the write lock: the write waits ``wait_s`` and then names the file
+    and the lock (instead of SQLite's bare 'database is locked')."""
+    path = tmp_path / "runs.sqlite3"
+    RunLog(path).close()
+    other = sqlite3.connect(path, isolation_level=None)
+    other.execute("BEGIN IMMEDIATE")
+    try:
+        with RunLog(path, wait_s=0.05) as log:
+            with pytest.raises(RunLogError, match="in use by another writer") as e:
+                log.add(RunRecord(plan="snake", kind="physical", outcome="success"))
+            assert str(path) in str(e.value)
+    finally:
+        other.execute("ROLLBACK")
+        other.close()
+    with RunLog(path, wait_s=0.05) as log:  # free again
+        log.add(RunRecord(plan="snake", kind="physical", outcome="success"))
+        assert log.count() == 1
+
+
+@pytest.mark.parametrize("value,ok", [("0.5", True), ("0", True), ("soon", False), ("-1", False), ("nan", False)])
+def test_the_wait_comes_from_the_environment(monkeypatch: pytest.MonkeyPatch, value: str, ok: bool) -> None:
+    from ozomapf.runlog import wait_seconds
+
+    monkeypatch.setenv("OZOMAPF_RUNLOG_WAIT_S", value)
+    if ok:
+        assert wait_seconds() == float(value)
+    else:
+        with pytest.raises(RunLogError, match="OZOMAPF_RUNLOG_WAIT_S"):
+            wait_seconds()

@@ -96,7 +96,9 @@ def test_report_both_puts_physical_and_simulated_side_by_side(cli: Cli, tmp_path
     assert "physical" in lines[1] and "simulated" in lines[1]
     assert lines[3].split() == ["swap", "1", "0", "0", "0", "0", "3", "1", "0", "1", "0"]
     r = cli("report", "--runlog", log, "--kind", "simulated", "--json", "-")
-    assert json.loads(r.out[r.out.index("{") :])["simulated"]["rows"][0]["incorrect_detection"] == 1
+    # stdout is the JSON alone (the table went to stderr).
+    assert json.loads(r.out)["simulated"]["rows"][0]["incorrect_detection"] == 1
+    assert "swap" in r.err and "success  fail" in r.err and not r.out.startswith("#")
 
 
 def test_record_from_a_show_file_and_a_plan_file(cli: Cli, tmp_path: Path) -> None:
@@ -148,12 +150,35 @@ def test_a_plan_the_same_in_both_semantics_is_recorded_under_one_name(cli: Cli, 
     assert (rec.plan, rec.plan_digest) == ("rotation", json.loads(_core.compile_show(inst, plan))["plan"]["digest"])
 
 
-def test_an_unknown_name_is_recorded_without_a_digest(cli: Cli, tmp_path: Path) -> None:
+def test_an_unknown_name_is_refused(cli: Cli, tmp_path: Path) -> None:
     log = tmp_path / "r.sqlite3"
     r = cli("record", "my_lab_plan", "--success", "--runlog", log)
-    assert r.code == 0 and "without a plan digest" in r.err
-    with RunLog(log) as rl:
-        assert [(x.plan, x.plan_digest) for x in rl.records()] == [("my_lab_plan", None)]
+    assert r.code == 2 and "my_lab_plan: no such plan" in r.err and "info --list" in r.err
+    assert RunLog(log).count() == 0
+
+
+def test_a_robot_the_plan_does_not_have_is_refused(cli: Cli, tmp_path: Path) -> None:
+    log = tmp_path / "r.sqlite3"
+    r = cli("record", "swap", "--fail", "--robot", "zz9", "--class", "collision", "--runlog", log)
+    assert r.code == 2 and "--robot zz9: swap has no such robot" in r.err and "a1, a2" in r.err
+    assert RunLog(log).count() == 0
+    r = cli("record", "swap", "--fail", "--robot", "a6", "--class", "collision", "--runlog", log)
+    assert r.code == 0, r.err
+    assert [x.robot for x in RunLog(log).records()] == ["a6"]
+
+
+def test_a_show_file_names_its_robots(cli: Cli, tmp_path: Path) -> None:
+    inst = ozomapf.load_instance("ordering")
+    plan = ozomapf.solve(inst).plan
+    assert plan is not None
+    show = tmp_path / "show.json"
+    show.write_text(_core.compile_show(inst, plan))
+    log = tmp_path / "r.sqlite3"
+    names = [a.name for a in inst.agents]
+    bad = cli("record", show, "--fail", "--robot", "a9", "--class", "collision", "--runlog", log)
+    assert bad.code == 2 and "a9" in bad.err and ", ".join(names) in bad.err
+    good = cli("record", show, "--fail", "--robot", names[-1], "--class", "collision", "--runlog", log)
+    assert good.code == 0, good.err
 
 
 def test_report_without_a_run_log_says_so(cli: Cli, tmp_path: Path) -> None:

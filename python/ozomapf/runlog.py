@@ -158,21 +158,71 @@ def default_path() -> Path:
     return base / "ozomapf" / "runs.sqlite3"
 
 
+#: How long a write waits for another process writing the same run log, unless
+#: ``$OZOMAPF_RUNLOG_WAIT_S`` or the ``wait_s`` argument says otherwise.
+DEFAULT_WAIT_S = 30.0
+
+
+def wait_seconds() -> float:
+    """``$OZOMAPF_RUNLOG_WAIT_S`` (a number of seconds, at least 0), else :data:`DEFAULT_WAIT_S`."""
+    text = os.environ.get("OZOMAPF_RUNLOG_WAIT_S")
+    if not text:
+        return DEFAULT_WAIT_S
+    try:
+        v = float(text)
+    except ValueError:
+        raise RunLogError(f"OZOMAPF_RUNLOG_WAIT_S must be a number of seconds, not {text!r}") from None
+    if not 0 <= v <= 3600:
+        raise RunLogError(f"OZOMAPF_RUNLOG_WAIT_S must be from 0 to 3600 seconds, not {text}")
+    return v
+
+
 class RunLog:
     """An open run log (created on first use, its folder too). Use as a context manager, or call
-    :meth:`close`. One connection per object; not shared between threads."""
+    :meth:`close`. One connection per object; not shared between threads. A write waits up to
+    ``wait_s`` seconds (default :func:`wait_seconds`) for another process writing the log, then
+    raises :class:`RunLogError`; so does a path that cannot hold a run log (a folder, a folder
+    that cannot be written)."""
 
-    def __init__(self, path: str | os.PathLike[str] | None = None) -> None:
+    def __init__(self, path: str | os.PathLike[str] | None = None, *, wait_s: float | None = None) -> None:
         self.path = Path(path) if path is not None else default_path()
-        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self.wait_s = wait_seconds() if wait_s is None else wait_s
+        if self.path.is_dir():
+            raise RunLogError(f"{self.path}: is a folder; a run log is a file (e.g. {self.path / 'runs.sqlite3'})")
+        try:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+        except OSError as e:
+            raise RunLogError(f"{self.path}: cannot make its folder {self.path.parent}: {e.strerror or e}") from None
+        if not self.path.parent.is_dir():
+            raise RunLogError(f"{self.path}: {self.path.parent} is not a folder")
         # isolation_level=None: no implicit transactions; every write below is one explicit
         # BEGIN IMMEDIATE ... COMMIT.
-        self._db = sqlite3.connect(self.path, timeout=30.0, isolation_level=None)
+        try:
+            self._db = sqlite3.connect(self.path, timeout=self.wait_s, isolation_level=None)
+        except sqlite3.Error as e:
+            raise self._error(e) from None
         try:
             self._setup()
+        except sqlite3.OperationalError as e:
+            self._db.close()
+            raise self._error(e) from None
         except sqlite3.DatabaseError as e:
             self._db.close()
             raise RunLogError(f"{self.path}: not an ozomapf run log ({e})") from None
+
+    def _error(self, e: sqlite3.Error) -> RunLogError:
+        """A run log error naming the file, for what SQLite says."""
+        text = str(e)
+        if "locked" in text or "busy" in text:
+            return RunLogError(
+                f"{self.path}: the run log is in use by another writer (waited {self.wait_s:g} s; "
+                "try again when it has finished, or set OZOMAPF_RUNLOG_WAIT_S to wait longer)"
+            )
+        if "readonly" in text or "read-only" in text:
+            return RunLogError(f"{self.path}: the run log cannot be written (read-only file or folder)")
+        if "unable to open" in text:
+            return RunLogError(f"{self.path}: cannot open or create the run log here (is the folder writable?)")
+        return RunLogError(f"{self.path}: {text}")
 
     def _setup(self) -> None:
         db = self._db
@@ -221,13 +271,19 @@ class RunLog:
         sql = f"INSERT INTO runs ({', '.join(_COLUMNS)}) VALUES ({placeholders})"
         db = self._db
         ids: list[int] = []
-        db.execute("BEGIN IMMEDIATE")
+        try:
+            db.execute("BEGIN IMMEDIATE")
+        except sqlite3.Error as e:
+            raise self._error(e) from None
         try:
             for row in rows:
                 cur = db.execute(sql, row)
                 assert cur.lastrowid is not None
                 ids.append(cur.lastrowid)
             db.execute("COMMIT")
+        except sqlite3.Error as e:
+            db.execute("ROLLBACK")
+            raise self._error(e) from None
         except BaseException:
             db.execute("ROLLBACK")
             raise
@@ -246,7 +302,10 @@ class RunLog:
         if where:
             sql += " WHERE " + " AND ".join(where)
         sql += " ORDER BY id"
-        return [_record(row) for row in self._db.execute(sql, args)]
+        try:
+            return [_record(row) for row in self._db.execute(sql, args)]
+        except sqlite3.Error as e:
+            raise self._error(e) from None
 
     def __iter__(self) -> Iterator[RunRecord]:
         return iter(self.records())

@@ -8,6 +8,7 @@ import argparse
 import json
 import sys
 import time
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -35,6 +36,7 @@ from .common import (
     positive_float,
     preset_name,
     profile_text,
+    read_user_text,
     seed_int,
     warn,
     write_output,
@@ -63,6 +65,9 @@ RECORD_EXAMPLES = """
   ozomapf record swap_m2u --fail --robot a3 --class collision --note "bumped at the corner"
   ozomapf record show.json --fail --robot a1 --class incorrect_detection --runlog lab.sqlite3
 """
+
+#: The longest --note a physical run takes.
+MAX_NOTE_CHARS = 10_000
 
 REPORT_EXAMPLES = """
   ozomapf report                                       physical and simulated runs side by side
@@ -125,12 +130,7 @@ def _noise(args: argparse.Namespace) -> twin.NoiseSpec:
 def _program(args: argparse.Namespace) -> str | None:
     if args.program is None:
         return None
-    try:
-        return Path(args.program).read_text(encoding="utf-8")
-    except OSError as e:
-        raise CliError(f"{args.program}: {e.strerror or e}") from None
-    except UnicodeDecodeError:
-        raise CliError(f"{args.program}: not a text file (a program is an .ozocode XML file or Python)") from None
+    return read_user_text(args.program, "program (an .ozocode XML file or Python)")
 
 
 def _sim_error(e: Exception) -> CliError:
@@ -187,10 +187,29 @@ def _record_of(
     )
 
 
+def _open_runlog(path: Path) -> runlog.RunLog:
+    """The run log at ``path``, opened (made where it does not exist): a path that cannot hold
+    one is an error before any work is done."""
+    try:
+        return runlog.RunLog(path)
+    except runlog.RunLogError as e:
+        raise CliError(str(e)) from None
+
+
+def _check_runlog(value: str | None) -> Path | None:
+    """The run log --runlog names (None without --runlog), checked by opening it."""
+    if value is None:
+        return None
+    path = _runlog_path(value)
+    _open_runlog(path).close()
+    return path
+
+
 def run_simulate(args: argparse.Namespace) -> int:
-    plan = _one_plan(args)
     noise = _noise(args)
     program = _program(args)
+    log_path = _check_runlog(args.runlog)
+    plan = _one_plan(args)
     t0 = time.monotonic()
     try:
         result = twin.simulate(
@@ -230,11 +249,10 @@ def run_simulate(args: argparse.Namespace) -> int:
             "result": result.raw,
         }
         write_output(args.json, json.dumps(doc, indent=1) + "\n")
-    if args.runlog is not None:
-        path = _runlog_path(args.runlog)
-        with runlog.RunLog(path) as log:
+    if log_path is not None:
+        with _open_runlog(log_path) as log:
             log.add(_record_of(plan, result, noise, args.program, args.seed))
-        note(f"stored in the run log {path}")
+        note(f"stored in the run log {log_path}")
     if args.video is not None:
         _film(args, show_with_replay(plan.show_json, result, noise=noise.label, program=args.program))
     if args.replay:
@@ -343,6 +361,7 @@ def run_experiment_cmd(args: argparse.Namespace) -> int:
     noise = _noise(args)
     program = _program(args)
     plot_path = _default_plot(args)
+    log_path = _check_runlog(args.runlog)
     note("solving and compiling the plans ...")
     plans = _experiment_plans(args)
     note(
@@ -381,9 +400,9 @@ def run_experiment_cmd(args: argparse.Namespace) -> int:
         except OSError as e:
             raise CliError(f"{plot_path}: {e.strerror or e}") from None
         note(f"wrote {plot_path}")
-    if args.runlog is not None:
-        path = _runlog_path(args.runlog)
-        with runlog.RunLog(path) as log:
+    if log_path is not None:
+        path = log_path
+        with _open_runlog(path) as log:
             stored = 0
             for pr in result.plans:
                 records = [
@@ -405,41 +424,73 @@ def _strip_semantics(name: str) -> tuple[str, str]:
     return name, "standard"
 
 
-def resolve_plan_name(text: str, args: argparse.Namespace) -> tuple[str, str | None]:
-    """A plan's name and digest from a show JSON, an ozomapf JSON plan, an instance file (solved)
-    or a name ``MAP`` / ``MAP_m2u`` of a built-in or an instance file (solved under that
-    semantics, as ``experiment`` and ``show`` solve it). Anything else is recorded under the name
-    as given, without a digest."""
+@dataclass
+class RecordedPlan:
+    """The plan a physical run is recorded under: its name, digest and robots."""
+
+    name: str
+    digest: str | None
+    robots: list[str]
+
+
+def resolve_plan_name(text: str, args: argparse.Namespace) -> RecordedPlan:
+    """A plan's name, digest and robots from a show JSON, an ozomapf JSON plan, an instance file
+    (solved) or a name ``MAP`` / ``MAP_m2u`` of a built-in or an instance file (solved under that
+    semantics, as ``experiment`` and ``show`` solve it). Anything else is refused (exit 2)."""
     path = Path(text)
+    if path.is_dir():
+        raise CliError(f"{text}: is a folder, not a plan, show or instance file")
     if path.is_file():
         if path.suffix.lower() == ".json":
-            try:
-                doc: Any = json.loads(path.read_text(encoding="utf-8"))
-            except (UnicodeDecodeError, json.JSONDecodeError) as e:
-                raise CliError(f"{text}: not JSON: {e}") from None
+            doc = _read_json(text)
             if isinstance(doc, dict) and doc.get("schema") == "ozomapf.show/1":
-                p = doc.get("plan", {})
-                return plan_name(str(p.get("title") or path.stem), str(p.get("semantics", "standard"))), p.get("digest")
+                return _show_plan(text, doc)
             loaded = load_with_plan(args, None, text)
             assert loaded.plan is not None
             sem = args.semantics or loaded.plan.semantics or "standard"
-            digest, _ = show_facts(compile_plan(loaded.instance, loaded.plan, sem, allow_invalid=True))
-            return plan_name(_instance_base(text, loaded.instance), sem), digest
+            digest, names = show_facts(compile_plan(loaded.instance, loaded.plan, sem, allow_invalid=True))
+            return RecordedPlan(plan_name(_instance_base(text, loaded.instance), sem), digest, names)
         return _solved_name(text, args.semantics or "standard", args)
     base, sem = _strip_semantics(text)
     if base in ozomapf.builtin_names() or Path(base).is_file():
         return _solved_name(base, args.semantics or sem, args)
-    warn(f"{text} is neither a plan file nor a built-in map: recorded under this name without a plan digest")
-    return text, None
+    raise CliError(
+        f"{text}: no such plan: neither a show, plan or instance file nor a built-in map "
+        "(MAP or MAP_m2u; 'ozomapf info --list' lists the built-ins)"
+    )
 
 
-def _solved_name(spec: str, semantics: str, args: argparse.Namespace) -> tuple[str, str | None]:
+def _read_json(text: str) -> Any:
+    raw = read_user_text(text, "JSON file")
+    try:
+        return json.loads(raw)
+    except json.JSONDecodeError as e:
+        raise CliError(f"{text}:{e.lineno}: not JSON: {e.msg}") from None
+    except RecursionError:
+        raise CliError(f"{text}: the JSON is nested too deeply to be a plan or a show") from None
+
+
+def _show_plan(text: str, doc: dict[str, Any]) -> RecordedPlan:
+    p = doc.get("plan")
+    agents = doc.get("agents")
+    if not isinstance(p, dict) or not isinstance(agents, list):
+        raise CliError(f"{text}: a show without its plan or agents")
+    names = [str(a.get("name", i)) if isinstance(a, dict) else str(i) for i, a in enumerate(agents)]
+    digest = p.get("digest")
+    name = plan_name(str(p.get("title") or Path(text).stem), str(p.get("semantics", "standard")))
+    return RecordedPlan(name, digest if isinstance(digest, str) else None, names)
+
+
+def _solved_name(spec: str, semantics: str, args: argparse.Namespace) -> RecordedPlan:
     instance = load_instance_from_args(args, spec)
+    robots = [a.name for a in instance.agents]
     result = ozomapf.solve(instance, semantics=semantics, time_limit=args.time_limit)
     name = plan_name(_instance_base(spec, instance), semantics)
     if result.plan is None:
-        warn(f"no {semantics} plan for {spec}: recorded as {name} without a plan digest")
-        return name, None
+        assert result.no_plan is not None
+        raise CliError(
+            f"{spec}: no {semantics} plan, so no run of {name} to record: {result.no_plan.message}", EXIT_FAIL
+        )
     if semantics != "standard":
         # A plan that is the same under standard semantics is the experiment's one plan of both
         # (footnote 5): recorded under the standard plan's name and digest, as experiment does.
@@ -449,7 +500,7 @@ def _solved_name(spec: str, semantics: str, args: argparse.Namespace) -> tuple[s
             note(f"{name} is the same plan as {base}: recorded as {base}")
             name, semantics = base, "standard"
     digest, _ = show_facts(compile_plan(instance, result.plan, semantics))
-    return name, digest
+    return RecordedPlan(name, digest, robots)
 
 
 def run_record(args: argparse.Namespace) -> int:
@@ -457,23 +508,31 @@ def run_record(args: argparse.Namespace) -> int:
         raise CliError("a successful run has no --robot or --class")
     if args.fail and not args.failure_class:
         raise CliError("a failed run needs its --class (collision, incorrect_detection, lost_line)")
-    name, digest = resolve_plan_name(args.plan, args)
+    if args.note is not None and len(args.note) > MAX_NOTE_CHARS:
+        raise CliError(f"--note: at most {MAX_NOTE_CHARS} characters, not {len(args.note)}")
+    path = _runlog_path(args.runlog)
+    with _open_runlog(path) as log:
+        resolved = resolve_plan_name(args.plan, args)
+        if args.robot is not None and args.robot not in resolved.robots:
+            raise CliError(
+                f"--robot {args.robot}: {resolved.name} has no such robot (its robots: {', '.join(resolved.robots)})"
+            )
+        return _store_record(args, resolved, log, path)
+
+
+def _store_record(args: argparse.Namespace, resolved: RecordedPlan, log: runlog.RunLog, path: Path) -> int:
+    name = resolved.name
     record = runlog.RunRecord(
         plan=name,
-        plan_digest=digest,
+        plan_digest=resolved.digest,
         kind="physical",
         outcome="success" if args.success else "failure",
         failure_class=args.failure_class,
         robot=args.robot,
         note=args.note,
     )
-    path = _runlog_path(args.runlog)
-    try:
-        with runlog.RunLog(path) as log:
-            rid = log.add(record)
-            runs = log.records(kind="physical", plan=name)
-    except runlog.RunLogError as e:
-        raise CliError(str(e)) from None
+    rid = log.add(record)
+    runs = log.records(kind="physical", plan=name)
     row = runlog.tally(runs)[0]
     what = "success" if args.success else f"failure ({args.failure_class}, robot {args.robot or '?'})"
     print(f"recorded run {rid} of {name}: {what}; {name} now {row.success}/{row.runs} physical runs successful")
@@ -485,19 +544,18 @@ def run_report(args: argparse.Namespace) -> int:
     path = _runlog_path(args.runlog)
     if not path.exists():
         raise CliError(f"{path}: no run log yet (record runs with 'ozomapf record' or 'ozomapf experiment --runlog')")
-    try:
-        with runlog.RunLog(path) as log:
-            phys = runlog.tally(log.records(kind="physical"))
-            sim = runlog.tally(log.records(kind="simulated"))
-    except runlog.RunLogError as e:
-        raise CliError(str(e)) from None
-    sys.stdout.write(f"# run log {path}, ozomapf {ozomapf.__version__}\n")
+    with _open_runlog(path) as log:
+        phys = runlog.tally(log.records(kind="physical"))
+        sim = runlog.tally(log.records(kind="simulated"))
+    # With --json - stdout carries only the JSON: the table goes to stderr.
+    table = sys.stderr if args.json == "-" else sys.stdout
+    table.write(f"# run log {path}, ozomapf {ozomapf.__version__}\n")
     if args.kind == "physical":
-        sys.stdout.write(twin.format_table(phys))
+        table.write(twin.format_table(phys))
     elif args.kind == "simulated":
-        sys.stdout.write(twin.format_table(sim))
+        table.write(twin.format_table(sim))
     else:
-        sys.stdout.write(twin.format_side_by_side(phys, sim))
+        table.write(twin.format_side_by_side(phys, sim))
     for row in phys + sim:
         if len(row.extra.get("digests", [])) > 1:
             warn(f"{row.plan}: runs of {len(row.extra['digests'])} different plans under this name")

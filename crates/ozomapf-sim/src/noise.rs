@@ -187,15 +187,14 @@ impl NoiseConfig {
     }
 
     /// Reads a noise configuration from TOML; `source` names it in errors. Missing sections and
-    /// keys take the defaults of [`NoiseConfig::default_noise`].
+    /// keys take the defaults of [`NoiseConfig::default_noise`]. A strength outside its range
+    /// ([`RANGES`]) is an error naming the source, the line of the key and the key.
     pub fn from_toml(text: &str, source: &str) -> Result<NoiseConfig, InputError> {
         let n: NoiseConfig = toml::from_str(text).map_err(|e| {
-            let line = e
-                .span()
-                .map(|r| text.as_bytes()[..r.start.min(text.len())].iter().filter(|b| **b == b'\n').count() + 1);
+            let line = e.span().map(|r| line_of(text, r.start));
             InputError::new(source, line, e.message().trim().to_string())
         })?;
-        n.check().map_err(|m| InputError::whole(source, m))?;
+        n.check_each().map_err(|(key, m)| InputError::new(source, find_key_line(text, key), m))?;
         Ok(n)
     }
 
@@ -204,37 +203,89 @@ impl NoiseConfig {
         toml::to_string(self).unwrap_or_default()
     }
 
-    /// Checks the strengths: probabilities in [0, 1], deviations and times at least 0.
-    pub fn check(&self) -> Result<(), String> {
-        let p = [
+    /// Every strength by its key (`section.name`), in the order of [`RANGES`].
+    fn strengths(&self) -> [(&'static str, f64); 12] {
+        [
+            ("speed.bias_sd", self.speed.bias_sd),
+            ("speed.jitter_sd", self.speed.jitter_sd),
+            ("speed.jitter_period_s", self.speed.jitter_period_s),
+            ("curve.slowdown", self.curve.slowdown),
             ("color.misread_p", self.color.misread_p),
             ("intersection.miss_p", self.intersection.miss_p),
             ("uturn.skip_p", self.uturn.skip_p),
             ("uturn.twice_p", self.uturn.twice_p),
-            ("curve.slowdown", self.curve.slowdown),
-        ];
-        for (k, v) in p {
-            if !(0.0..=1.0).contains(&v) {
-                return Err(format!("{k} must be between 0 and 1, not {v}"));
-            }
-        }
-        let nn = [
-            ("speed.bias_sd", self.speed.bias_sd),
-            ("speed.jitter_sd", self.speed.jitter_sd),
             ("start.spread_s", self.start.spread_s),
             ("placement.position_sd_mm", self.placement.position_sd_mm),
             ("placement.heading_sd_deg", self.placement.heading_sd_deg),
-        ];
-        for (k, v) in nn {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(format!("{k} must be a number of at least 0, not {v}"));
+            ("uturn.skip_p + uturn.twice_p", self.uturn.skip_p + self.uturn.twice_p),
+        ]
+    }
+
+    /// Checks the strengths against their physical ranges ([`RANGES`], docs/twin.md): every one
+    /// finite and within its range (a switched-off source too, so a file means what it says).
+    pub fn check(&self) -> Result<(), String> {
+        self.check_each().map_err(|(_, m)| m)
+    }
+
+    /// [`NoiseConfig::check`], with the key of the first strength out of range.
+    fn check_each(&self) -> Result<(), (&'static str, String)> {
+        for ((key, v), (rkey, lo, hi, meaning)) in self.strengths().into_iter().zip(RANGES) {
+            debug_assert_eq!(key, rkey);
+            if !(v.is_finite() && (lo..=hi).contains(&v)) {
+                return Err((key, format!("{key} must be from {lo} to {hi} ({meaning}), not {v}")));
             }
-        }
-        if !(self.speed.jitter_period_s.is_finite() && self.speed.jitter_period_s > 0.0) {
-            return Err(format!("speed.jitter_period_s must be greater than 0, not {}", self.speed.jitter_period_s));
         }
         Ok(())
     }
+}
+
+/// The range of every noise strength: key, least, most, and what the value means. The bounds are
+/// physical: beyond them the twin would not model an Ozobot Evo on a display but something else
+/// (a robot whose speed is off by more than half, a start spread longer than a plan step, ...).
+pub const RANGES: [(&str, f64, f64, &str); 12] = [
+    ("speed.bias_sd", 0.0, 0.5, "sd of a robot's speed factor per run, 0.5 = 50 %"),
+    ("speed.jitter_sd", 0.0, 0.5, "sd of the extra speed factor, 0.5 = 50 %"),
+    ("speed.jitter_period_s", 0.01, 60.0, "seconds each jitter value holds"),
+    ("curve.slowdown", 0.0, 0.9, "fraction of the speed lost on a 26 mm arc"),
+    ("color.misread_p", 0.0, 1.0, "probability per colour reading"),
+    ("intersection.miss_p", 0.0, 1.0, "probability per intersection"),
+    ("uturn.skip_p", 0.0, 1.0, "probability per U-turn code"),
+    ("uturn.twice_p", 0.0, 1.0, "probability per U-turn code"),
+    ("start.spread_s", 0.0, 10.0, "seconds of start delay at most"),
+    ("placement.position_sd_mm", 0.0, 20.0, "sd of the start position per axis in mm"),
+    ("placement.heading_sd_deg", 0.0, 90.0, "sd of the start heading in degrees"),
+    ("uturn.skip_p + uturn.twice_p", 0.0, 1.0, "a code is skipped, doubled or executed once"),
+];
+
+/// The 1-based line of byte `at` of `text`.
+fn line_of(text: &str, at: usize) -> usize {
+    text.as_bytes()[..at.min(text.len())].iter().filter(|b| **b == b'\n').count() + 1
+}
+
+/// The line that sets `key` (`section.name`; for a sum, its first key) in `text`: the first
+/// `name = ...` line after the `[section]` header, or `None` where the key is not written (a
+/// default) or the file is laid out in a way this simple scan does not follow.
+fn find_key_line(text: &str, key: &str) -> Option<usize> {
+    let first = key.split(' ').next().unwrap_or(key);
+    let (section, name) = first.split_once('.')?;
+    let mut in_section = false;
+    for (i, raw) in text.lines().enumerate() {
+        let line = raw.trim();
+        if let Some(header) = line.strip_prefix('[') {
+            in_section = header.trim_end_matches(']').trim() == section;
+            continue;
+        }
+        let dotted = line.strip_prefix(section).and_then(|r| r.strip_prefix('.'));
+        let own = if in_section { Some(line) } else { None };
+        for candidate in [own, dotted].into_iter().flatten() {
+            if let Some(rest) = candidate.strip_prefix(name) {
+                if rest.trim_start().starts_with('=') {
+                    return Some(i + 1);
+                }
+            }
+        }
+    }
+    None
 }
 
 /// One robot's draws for a run: the random streams of each source, and what is drawn once.
@@ -310,8 +361,62 @@ mod tests {
         assert!(e.message.contains("misread"), "{e}");
         let e = NoiseConfig::from_toml("[uturn]\nskip_p = 2.0\n", "n").unwrap_err();
         assert!(e.message.contains("uturn.skip_p"), "{e}");
+        assert_eq!(e.line, Some(2), "{e}");
         let partial = NoiseConfig::from_toml("[color]\nenabled = false\n", "n").unwrap();
         assert!(!partial.color.enabled && partial.speed.enabled);
         assert_eq!(NoiseConfig::from_toml("", "n").unwrap(), NoiseConfig::default_noise());
+    }
+
+    #[test]
+    fn strengths_out_of_their_physical_range_are_refused_with_line_and_key() {
+        // The values that once overflowed (1e308 gave every run a success, 1e305 every run a
+        // failure) and every other way out of range.
+        for (text, key, line) in [
+            ("[speed]\nbias_sd = 1e308\n", "speed.bias_sd", 2),
+            ("[speed]\nenabled = false\n\nbias_sd = 1e305\n", "speed.bias_sd", 4),
+            ("[speed]\njitter_sd = -0.1\n", "speed.jitter_sd", 2),
+            ("[speed]\njitter_period_s = 0\n", "speed.jitter_period_s", 2),
+            ("[speed]\njitter_period_s = inf\n", "speed.jitter_period_s", 2),
+            ("[curve]\nslowdown = 1.0\n", "curve.slowdown", 2),
+            ("[color]\nmisread_p = nan\n", "color.misread_p", 2),
+            ("[intersection]\nmiss_p = 1.5\n", "intersection.miss_p", 2),
+            ("[start]\nspread_s = 1e9\n", "start.spread_s", 2),
+            ("[placement]\nposition_sd_mm = 100\n", "placement.position_sd_mm", 2),
+            ("placement.heading_sd_deg = 120\n", "placement.heading_sd_deg", 1),
+            ("[uturn]\nskip_p = 0.6\ntwice_p = 0.6\n", "uturn.skip_p + uturn.twice_p", 2),
+        ] {
+            let e = NoiseConfig::from_toml(text, "my-noise.toml").unwrap_err();
+            assert_eq!(e.source, "my-noise.toml");
+            assert!(e.message.starts_with(&format!("{key} must be from ")), "{text}: {e}");
+            assert_eq!(e.line, Some(line), "{text}: {e}");
+        }
+    }
+
+    #[test]
+    fn the_edges_of_every_range_are_accepted() {
+        let mut lo = NoiseConfig::default_noise();
+        let mut hi = NoiseConfig::default_noise();
+        for n in [&mut lo, &mut hi] {
+            n.uturn.skip_p = 0.5;
+            n.uturn.twice_p = 0.5;
+        }
+        let set = |n: &mut NoiseConfig, at: fn(&(&str, f64, f64, &str)) -> f64| {
+            let v: Vec<f64> = RANGES.iter().map(at).collect();
+            n.speed.bias_sd = v[0];
+            n.speed.jitter_sd = v[1];
+            n.speed.jitter_period_s = v[2];
+            n.curve.slowdown = v[3];
+            n.color.misread_p = v[4];
+            n.intersection.miss_p = v[5];
+            n.start.spread_s = v[8];
+            n.placement.position_sd_mm = v[9];
+            n.placement.heading_sd_deg = v[10];
+        };
+        set(&mut lo, |r| r.1);
+        set(&mut hi, |r| r.2);
+        assert_eq!(lo.check(), Ok(()));
+        assert_eq!(hi.check(), Ok(()));
+        assert_eq!(NoiseConfig::from_toml(&hi.to_toml(), "x").unwrap(), hi);
+        assert_eq!(NoiseConfig::default_noise().check(), Ok(()));
     }
 }

@@ -75,6 +75,10 @@ def builtin_names() -> list[str]:
     return _core.builtin_names()
 
 
+#: The longest side of a grid :func:`parse_size` takes (the core takes at most 2^24 tiles).
+MAX_SIDE = 2**24
+
+
 def parse_size(size: SizeSpec) -> tuple[int, int]:
     """``"10x2"`` or ``(10, 2)`` → ``(10, 2)``; raises ``ValueError`` otherwise."""
     if isinstance(size, str):
@@ -86,6 +90,8 @@ def parse_size(size: SizeSpec) -> tuple[int, int]:
         w, h = size
     if w <= 0 or h <= 0:
         raise ValueError(f"size must be at least 1x1, not {w}x{h}")
+    if w > MAX_SIDE or h > MAX_SIDE:
+        raise ValueError(f"size must be at most {MAX_SIDE} tiles a side, not {size}")
     return (w, h)
 
 
@@ -270,6 +276,20 @@ class _SolveWorker:
         return got
 
 
+#: The longest time limit a solver takes, in seconds (about 31 years: a clock's range, not a
+#: limit anyone reaches).
+MAX_TIME_LIMIT_S = 1e9
+
+
+def check_time_limit(time_limit: float | None) -> None:
+    """Raises ``ValueError`` unless ``time_limit`` is None or a positive number of seconds of at
+    most :data:`MAX_TIME_LIMIT_S` (the core's clock panics on NaN and on huge numbers)."""
+    if time_limit is not None and not 0 < time_limit <= MAX_TIME_LIMIT_S:
+        raise ValueError(
+            f"time_limit must be a positive number of seconds up to {MAX_TIME_LIMIT_S:g}, not {time_limit}"
+        )
+
+
 def run_solver(
     call: Callable[[], _core.SolveOutcome],
     instance: Instance,
@@ -280,6 +300,7 @@ def run_solver(
     """Runs a solver call of the Rust core in a worker thread (so that Ctrl-C interrupts a long
     solve) and turns its outcome into a :class:`SolveResult`; ``objective`` names the cost that
     a time limit's lower bound bounds."""
+    check_time_limit(time_limit)
     got = _SolveWorker.run(call)
     stats = dict(got.stats)
     if got.solved:

@@ -313,9 +313,9 @@ def run_render(args: argparse.Namespace) -> int:
         raise CliError(f"{out}: the output must be .png (one frame), .mp4 or .gif (the whole run)")
     if kind == ".png" and args.time is None:
         raise CliError("a .png is one frame: give its plan time with --time T (negative: before the start)")
+    compiled = load_and_compile(args)  # the input first: a bad plan is named even without Chromium
     if render.find_chromium() is None:
         raise CliError(render.CHROMIUM_HELP)
-    compiled = load_and_compile(args)
     px_per_mm = args.px_per_mm if args.px_per_mm is not None else (4.0 if kind == ".png" else 2.0)
     try:
         if kind == ".png":

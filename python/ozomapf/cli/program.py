@@ -138,6 +138,8 @@ def _read(path: str) -> str:
         return Path(path).read_text(encoding="utf-8")
     except OSError as e:
         raise CliError(f"{path}: cannot read the file: {e.strerror or e}") from None
+    except UnicodeDecodeError as e:
+        raise CliError(f"{path}: not a UTF-8 text file (byte {e.start}): save it as UTF-8") from None
 
 
 def run_reflex(args: argparse.Namespace) -> int:

@@ -3,7 +3,9 @@ simulator's noise sources (docs/twin.md). Every output names the noise it was ma
 
 from __future__ import annotations
 
+import contextlib
 import os
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -37,11 +39,50 @@ def preset_toml(name: str) -> str:
 
 
 def resolve_noise(spec: str | os.PathLike[str]) -> NoiseSpec:
-    """``off``, ``default`` or a TOML file (read here; the simulator checks it)."""
+    """``off``, ``default`` or a TOML file, read and checked here: a file that is not UTF-8, not
+    TOML, or sets a strength outside its range (docs/twin.md) is an :class:`~ozomapf.InputError`
+    naming the file, the line and the key."""
     text = os.fspath(spec)
     if text in NOISE_PRESETS:
         return NoiseSpec(text, preset_toml(text))
     path = Path(text)
     if not path.is_file():
-        raise ValueError(f"--noise must be off, default or a .toml file; {text} is none of these")
-    return NoiseSpec(text, path.read_text(encoding="utf-8"))
+        what = "a folder" if path.is_dir() else "not there"
+        raise ValueError(f"--noise must be off, default or a .toml file; {text} is none of these ({what})")
+    data = path.read_bytes()
+    try:
+        toml_text = data.decode("utf-8").removeprefix("\ufeff")
+    except UnicodeDecodeError as e:
+        hint = " (it looks like UTF-16: save it as UTF-8)" if data[:2] in (b"\xff\xfe", b"\xfe\xff") else ""
+        raise _renamed(text, None, f"not a UTF-8 text file (byte {e.start}){hint}") from None
+    spec_ = NoiseSpec(text, toml_text)
+    check_noise(spec_)
+    return spec_
+
+
+def check_noise(spec: NoiseSpec) -> None:
+    """Checks a noise configuration by running the simulator once on a one-tile show (it reads
+    the TOML as every run does); errors name ``spec.label``."""
+    if spec.toml is None or not hasattr(_core, "simulate_show"):
+        return
+    tiny = _core.Instance(1, 1, [("a1", (0, 0), (0, 0))])
+    show = _core.compile_show(tiny, _core.Plan([[(0, 0)]]))
+    with noise_errors(spec):
+        _core.simulate_show(show, None, spec.toml, 0, 0, False)
+
+
+@contextlib.contextmanager
+def noise_errors(spec: NoiseSpec) -> Iterator[None]:
+    """Errors the simulator raises about the noise TOML (it calls it ``noise``) name the file."""
+    try:
+        yield
+    except _core.InputError as e:
+        if getattr(e, "source", None) != "noise":
+            raise
+        raise _renamed(spec.label, e.line, e.message) from None
+
+
+def _renamed(source: str, line: int | None, message: str) -> _core.InputError:
+    err = _core.InputError(f"{source}:{line}: {message}" if line else f"{source}: {message}")
+    err.source, err.line, err.message = source, line, message
+    return err

@@ -8,6 +8,8 @@ and a few cases name a setup (a closed stdout, a full stdout, a locked run log).
 
 from __future__ import annotations
 
+import concurrent.futures
+import contextlib
 import os
 import shutil
 import sqlite3
@@ -171,6 +173,10 @@ CASES: list[Case] = [
     case("-o folder", f"solve 2x2_1a -o {D}", 2, "is a folder"),
     case("-o missing folder", f"solve 2x2_1a -o {D}/no/such/plan.json", 2, "plan.json", "does not exist"),
     case("--json unwritable", "simulate 2x2_1a --json /proc/run.json", 2, "/proc/run.json"),
+    case("convert unwritable", "convert 2x2_1a -o /proc/m.toml", 2, "/proc/m.toml", absent=(".tmp",)),
+    case("export-map unwritable", "export-map 2x2_1a --no-labels -o /proc/m.svg", 2, "/proc/m.svg", absent=(".tmp",)),
+    case("plot unwritable", "experiment 2x2_1a --runs 1 --plot /proc/p.png", 2, "/proc/p.png"),
+    case("convert binary", f"convert {D}/garbage.toml -o {D}/m.toml", 2, "garbage.toml"),
     # plans that are not valid or cannot be drawn: exit 1
     case("jump show", f"show 3x3_2a {J} --allow-invalid --no-browser", 1, "cannot be drawn", "jumps"),
     case("jump export-show", f"export-show 3x3_2a {J} --allow-invalid -o {D}/j.html", 1, "cannot be drawn"),
@@ -245,10 +251,10 @@ def corpus(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return d
 
 
-@pytest.fixture
-def locked_runlog(corpus: Path) -> Iterator[None]:
+@contextlib.contextmanager
+def locked_runlog(d: Path) -> Iterator[None]:
     """Another writer holding the run log's write lock while the case runs."""
-    other = sqlite3.connect(corpus / "locked.sqlite3", isolation_level=None)
+    other = sqlite3.connect(d / "locked.sqlite3", isolation_level=None)
     other.execute("BEGIN IMMEDIATE")
     try:
         yield
@@ -257,21 +263,30 @@ def locked_runlog(corpus: Path) -> Iterator[None]:
         other.close()
 
 
+@pytest.fixture(scope="module")
+def outcomes(corpus: Path) -> dict[str, tuple[int, str, str]]:
+    """Every case's (exit code, stdout, stderr), run two at a time (each is a process start and
+    a little work: the corpus takes half the time)."""
+    with concurrent.futures.ThreadPoolExecutor(max_workers=2) as pool:
+        futures = {c.id: pool.submit(run_case, c, corpus) for c in CASES}
+        return {k: f.result() for k, f in futures.items()}
+
+
 def run_case(c: Case, d: Path) -> tuple[int, str, str]:
+    if c.setup == "locked-runlog":
+        with locked_runlog(d):
+            return _run(c, d)
+    return _run(c, d)
+
+
+def _run(c: Case, d: Path) -> tuple[int, str, str]:
     argv = [a.replace("{d}", str(d)) for a in c.argv]
     env = dict(os.environ, OZOMAPF_RUNLOG_WAIT_S="0.2", OZOMAPF_RUNLOG=str(d / "default.sqlite3"))
     env["HOME"] = str(d)
     if c.setup == "close-stdout":
-        p = subprocess.run(
-            [EXE, *argv],
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.PIPE,
-            text=True,
-            env=env,
-            cwd=d,
-            timeout=90,
-            preexec_fn=lambda: os.close(1),
-        )
+        # As a shell runs `ozomapf ... >&-`: descriptor 1 closed before the program starts.
+        shell = ["/bin/sh", "-c", 'exec "$0" "$@" >&-', EXE, *argv]
+        p = subprocess.run(shell, stderr=subprocess.PIPE, text=True, env=env, cwd=d, timeout=90)
         return p.returncode, "", p.stderr
     if c.setup == "full-stdout":
         with open("/dev/full", "w") as full:
@@ -287,10 +302,8 @@ def test_the_corpus_is_large_and_every_id_is_one_case() -> None:
 
 
 @pytest.mark.parametrize("c", CASES, ids=[c.id for c in CASES])
-def test_bad_input(c: Case, corpus: Path, request: pytest.FixtureRequest) -> None:
-    if c.setup == "locked-runlog":
-        request.getfixturevalue("locked_runlog")
-    code, out, err = run_case(c, corpus)
+def test_bad_input(c: Case, corpus: Path, outcomes: dict[str, tuple[int, str, str]]) -> None:
+    code, out, err = outcomes[c.id]
     shown = f"ozomapf {' '.join(c.argv)}\nexit {code}\nstdout: {out[-500:]}\nstderr: {err[-2000:]}"
     assert "Traceback" not in err + out, shown
     assert code == c.code, shown

@@ -232,7 +232,7 @@ impl NoiseConfig {
         for ((key, v), (rkey, lo, hi, meaning)) in self.strengths().into_iter().zip(RANGES) {
             debug_assert_eq!(key, rkey);
             if !(v.is_finite() && (lo..=hi).contains(&v)) {
-                return Err((key, format!("{key} must be from {lo} to {hi} ({meaning}), not {v}")));
+                return Err((key, format!("{key} must be from {lo} to {hi} ({meaning}), not {}", shown(v))));
             }
         }
         Ok(())
@@ -256,6 +256,15 @@ pub const RANGES: [(&str, f64, f64, &str); 12] = [
     ("placement.heading_sd_deg", 0.0, 90.0, "sd of the start heading in degrees"),
     ("uturn.skip_p + uturn.twice_p", 0.0, 1.0, "a code is skipped, doubled or executed once"),
 ];
+
+/// A value as a reader writes it: `1e308`, not 309 digits.
+fn shown(v: f64) -> String {
+    if v.is_finite() && v != 0.0 && !(1e-4..1e6).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        format!("{v}")
+    }
+}
 
 /// The 1-based line of byte `at` of `text`.
 fn line_of(text: &str, at: usize) -> usize {
@@ -390,6 +399,10 @@ mod tests {
             assert!(e.message.starts_with(&format!("{key} must be from ")), "{text}: {e}");
             assert_eq!(e.line, Some(line), "{text}: {e}");
         }
+        let e = NoiseConfig::from_toml("[speed]\nbias_sd = 1e308\n", "n").unwrap_err();
+        assert!(e.message.ends_with("not 1e308"), "{e}");
+        let e = NoiseConfig::from_toml("[curve]\nslowdown = -0.5\n", "n").unwrap_err();
+        assert!(e.message.ends_with("not -0.5"), "{e}");
     }
 
     #[test]

@@ -14,7 +14,6 @@ from typing import Any
 
 from .. import __version__
 from .binding import function
-from .evo_standin import EvoProgram
 from .noise import NoiseSpec
 from .plans import PlanSpec
 from .run import Failure, is_python_program, parse_outcome
@@ -155,6 +154,8 @@ def run_python_program(
 ) -> list[Failure | None]:
     """:func:`run_plan` for a program in its Python form: the runs one after the other in this
     thread (the program is Python code the twin calls back), each seeded like the others."""
+    from .evo_standin import EvoProgram  # only for Python programs: it imports asyncio
+
     simulate_show = function("simulate_show_controlled")
     out: list[Failure | None] = []
     for i in range(runs):

@@ -7,7 +7,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from .binding import function
-from .evo_standin import EvoProgram
 from .noise import NoiseSpec, resolve_noise
 
 CLASS_NAMES: dict[str, str] = {
@@ -135,6 +134,8 @@ def simulate(
     spec = noise if isinstance(noise, NoiseSpec) else resolve_noise(noise)
     names = robot_names(json.loads(show_json))
     if program is not None and is_python_program(program):
+        from .evo_standin import EvoProgram  # only for Python programs: it imports asyncio
+
         controllers = [EvoProgram(program, program_name) for _ in names]
         text: str = function("simulate_show_controlled")(show_json, controllers, spec.toml, seed, run_index, trace)
     else:

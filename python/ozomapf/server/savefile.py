@@ -66,9 +66,9 @@ def write_atomically(path: str | os.PathLike[str], data: str | bytes) -> None:
         try:
             _write_all(fd, raw)
             os.fsync(fd)
-            os.fchmod(fd, mode)
         finally:
             os.close(fd)
+        os.chmod(tmp, mode)
         os.replace(tmp, target)
     except OSError as e:
         with contextlib.suppress(OSError):

@@ -207,7 +207,7 @@ print(1)
 
 
 def test_an_unknown_marker_is_an_error() -> None:
-    with pytest.raises(ValueError, match="README.md:3: unknown marker"):
+    with pytest.raises(ValueError, match=r"README\.md:3: unknown marker"):
         readme_commands("\n```sh\nozomapf demo   # (later)\n```\n")
 
 

@@ -1,7 +1,7 @@
 """The page's other drawing modes and its wake lock: "full" draws every agent's whole path (the
-paper's Fig. 8), "sharp" draws the animated segment with sharp turns (through the tile centre
-where "robot" draws the arc); where the Wake Lock API is missing the page keeps the screen awake
-with a muted looping video."""
+paper's Fig. 8; each agent in its own color and lane), "sharp" draws the animated segment with
+sharp turns (through the tile centre where "robot" draws the arc); where the Wake Lock API is
+missing the page keeps the screen awake with a muted looping video."""
 
 from __future__ import annotations
 
@@ -26,20 +26,31 @@ def px(img: Any, pt: tuple[float, float]) -> tuple[int, int, int]:
     return rgb
 
 
+# Each agent's full-plan color (as the canvas stores it) and lane offset, from the page.
+LANES = """() => window.ozomapf.fullPlanLanes().map((lane) => {
+    const ctx = document.createElement("canvas").getContext("2d");
+    ctx.fillStyle = lane.color;
+    ctx.fillRect(0, 0, 1, 1);
+    return { offset_mm: lane.offset_mm, rgb: [...ctx.getImageData(0, 0, 1, 1).data.slice(0, 3)] };
+})"""
+
+
 def test_full_mode_draws_every_whole_path(chromium_browser: Browser) -> None:
     show_json = show_of("rotation")
     show = json.loads(show_json)
-    black = tuple(show["colors"]["middle"])
     with render.show_page(chromium_browser, show_json, px_per_mm=PX_PER_MM, mode="full") as page:
         page.evaluate("() => window.ozomapf.seek(0)")
         img = screenshot(page)
-    for agent in show["agents"]:
+        lanes = page.evaluate(LANES)
+    for agent, lane in zip(show["agents"], lanes, strict=True):
         lines = [p for p in agent["path"] if p["kind"] == "line" and p["s1_mm"] - p["s0_mm"] > 10]
+        d = lane["offset_mm"]
         hits = 0
         for p in lines:
-            mid = ((p["from"][0] + p["to"][0]) / 2, (p["from"][1] + p["to"][1]) / 2)
-            hits += px(img, mid) == black
-        # Every straight piece of the path is there.
+            # Points along the piece (another agent's path may cross it at one of them).
+            along = [[a + (b - a) * f + d for a, b in zip(p["from"], p["to"], strict=True)] for f in (0.3, 0.5, 0.7)]
+            hits += any(px(img, (x, y)) == tuple(lane["rgb"]) for x, y in along)
+        # Every straight piece of the path is there, in the agent's color and lane.
         assert hits == len(lines), (agent["name"], hits, len(lines))
 
 

@@ -3,9 +3,12 @@
 //   codes, exactly the pieces of the frame (docs/show.md, "Rule for the page");
 // - "sharp": the animated segment as one black line with sharp turns (each arc drawn as the
 //   corner through its tile centre), no bars or codes;
-// - "full": every agent's whole path at once (the paper's Fig. 8).
+// - "full": every agent's whole path at once (the paper's Fig. 8), each agent in its own color
+//   (common/agent-colors.js, the editor's colors) and in its own lane (fullPlanLanes), so that
+//   paths that share tiles can be told apart.
 // The context is already set to show millimetres (view.js).
 
+import { agentColor } from "../common/agent-colors.js";
 import { rgb } from "./draw-map.js";
 import { slicePath } from "./slice.js";
 
@@ -135,21 +138,42 @@ function drawSharp(ctx, agent, lineMm, color) {
   ctx.stroke();
 }
 
-function drawFull(ctx, showAgent, lineMm, color) {
-  ctx.lineWidth = lineMm;
+// The full plan's lanes: agents' paths often share tiles (in the snake all six run the same
+// corridor), so agent i's whole path is drawn shifted by (d, d) mm, d = (i - (n - 1) / 2) x lane:
+// paths along a row move apart vertically, along a column horizontally, all within 0.4 tile of
+// the tile centre line. One entry per show agent: {name, color, offset_mm, width_mm}.
+export function fullPlanLanes(show) {
+  const n = show.agents.length;
+  const lineMm = show.display.line_mm;
+  const lane = Math.min(1.2 * lineMm, (0.8 * show.display.tile_mm) / Math.max(n, 1));
+  const widthMm = Math.max(Math.min(lineMm, 0.85 * lane), 0.8);
+  return show.agents.map((agent, i) => ({
+    name: agent.name,
+    color: agentColor(i),
+    offset_mm: (i - (n - 1) / 2) * lane,
+    width_mm: widthMm,
+  }));
+}
+
+function drawFull(ctx, showAgent, lane) {
+  ctx.save();
+  ctx.translate(lane.offset_mm, lane.offset_mm);
+  ctx.lineWidth = lane.width_mm;
   ctx.lineCap = "butt";
   ctx.lineJoin = "miter";
-  ctx.strokeStyle = css(color);
+  ctx.strokeStyle = lane.color;
   ctx.beginPath();
   for (const piece of slicePath(showAgent.path, showAgent.s_min_mm, showAgent.s_max_mm)) tracePiece(ctx, piece);
   ctx.stroke();
+  ctx.restore();
 }
 
 export function drawAgents(ctx, show, frame, mode) {
   const lineMm = show.display.line_mm;
+  const lanes = mode === "full" ? fullPlanLanes(show) : null;
   frame.agents.forEach((agent, i) => {
     if (mode === "full") {
-      drawFull(ctx, show.agents[i], lineMm, show.colors.middle);
+      drawFull(ctx, show.agents[i], lanes[i]);
     } else if (mode === "sharp") {
       drawSharp(ctx, agent, lineMm, show.colors.middle);
     } else {

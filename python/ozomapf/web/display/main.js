@@ -9,6 +9,7 @@
 import { loadCalibration } from "./calibration.js";
 import { createCalibrationUi } from "./calibration-ui.js";
 import { createControls } from "./controls.js";
+import { fullPlanLanes } from "./draw-agents.js";
 import { checkShow, fetchShow, inlineShow } from "./load-show.js";
 import { createPlayer } from "./player.js";
 import { createRecorder } from "./record.js";
@@ -19,7 +20,19 @@ import { createWakeLock } from "./wakelock.js";
 const params = new URLSearchParams(location.search);
 const frozen = params.get("frozen") === "1";
 
+// Until the show is there: the "loading" note (in the HTML, so it shows before any script runs)
+// and the 10 cm bar at the calibrated length (status.js keeps it up to date afterwards).
+function beforeTheShow() {
+  if (frozen || params.get("ui") === "0") document.body.classList.add("bare");
+  document.getElementById("check-bar").style.width = `${100 * loadCalibration(params).pxPerMm}px`;
+}
+
+function loaded() {
+  document.getElementById("loading").hidden = true;
+}
+
 function showError(err) {
+  loaded();
   const el = document.getElementById("load-error");
   el.textContent = `ozomapf: ${err.message ?? err}`;
   el.hidden = false;
@@ -33,7 +46,7 @@ async function loadAnyShow() {
 }
 
 function boot({ show, served }) {
-  if (frozen || params.get("ui") === "0") document.body.classList.add("bare");
+  loaded();
   const wakeLock = createWakeLock();
   let controls = null;
   let status = null;
@@ -118,6 +131,8 @@ function boot({ show, served }) {
     frame: () => player.frame(),
     toScreen: (pt) => player.toScreen(pt),
     drawTimes: () => player.drawTimes(),
+    // Each agent's color, lane offset and line width in the full-plan mode.
+    fullPlanLanes: () => fullPlanLanes(show),
     renderAt: (t) => player.renderAt(Number(t)),
     calibration: () => ({ ...player.calibration }),
     setCalibration: (pxPerMm, method = "api") => {
@@ -143,4 +158,5 @@ function boot({ show, served }) {
   document.body.dataset.ready = "1";
 }
 
+beforeTheShow();
 loadAnyShow().then(boot).catch(showError);

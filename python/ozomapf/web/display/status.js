@@ -1,6 +1,7 @@
 // The informative overlays: title, plan and scale notes, the 10 cm check bar, the "map does not fit"
-// warning (with the rotation and the profile scale that would make it fit) and the banner of an
-// invalid plan's conflicts.
+// warning (with what makes it fit: fit.js) and the banner of an invalid plan's conflicts.
+
+import { fitAdvice } from "./fit.js";
 
 const fmt = (x, d = 1) => Number(x).toFixed(d);
 
@@ -40,7 +41,9 @@ export function createStatus({ show, onRotate }) {
       $("check-bar").style.width = `${100 * pxPerMm}px`;
 
       const warn = $("fit-warning");
-      if (lay.fits) {
+      const advice = fitAdvice(show, lay, player.rotated);
+      warn.dataset.advice = advice.kind;
+      if (advice.kind === "fits") {
         warn.hidden = true;
         return;
       }
@@ -51,15 +54,21 @@ export function createStatus({ show, onRotate }) {
       let html =
         `The map (${fmt(w, 0)} × ${fmt(h, 0)} mm) does not fit this screen ` +
         `(${fmt(screenW, 0)} × ${fmt(screenH, 0)} mm at this scale).`;
-      const otherFits = player.rotated ? lay.fitStraight >= 1 : lay.fitRotated >= 1;
-      if (otherFits) {
+      if (advice.kind === "rotate") {
         html += ` <button id="fit-rotate">Turn it by 90°</button>`;
-      } else {
-        const best = Math.max(lay.fitStraight, lay.fitRotated);
-        const factor = Math.floor(best * 100) / 100;
+      } else if (advice.kind === "scale") {
         html +=
-          ` Shrink the profile by ${fmt(factor, 2)}${lay.fitRotated > lay.fitStraight ? " and turn it by 90°" : ""}: ` +
-          `<code>ozomapf show … --scale ${fmt(factor, 2)}</code> (tiles of ${fmt(show.display.tile_mm * factor)} mm).`;
+          ` It fits with smaller tiles${advice.rotate ? ", turned by 90°" : ""}: ` +
+          `<code data-scale="${advice.scale}">ozomapf show … --scale ${advice.scale}</code> ` +
+          `(tiles of ${fmt(advice.tileMm)} mm; a robot still fits on one).`;
+        if (advice.rotate) html += ` <button id="fit-rotate">Turn it by 90°</button>`;
+      } else {
+        const [nx, ny] = advice.screens;
+        html +=
+          ` Smaller tiles do not help: at the smallest scale that works, --scale ${advice.minScale} ` +
+          `(tiles of ${fmt(advice.tileMm)} mm, so that ${advice.why}), the map is ` +
+          `${fmt(advice.widthMm, 0)} × ${fmt(advice.heightMm, 0)} mm and needs ${nx} × ${ny} screens like this one. ` +
+          `Arenas across several screens are not available yet: use a larger screen or a smaller map.`;
       }
       warn.innerHTML = html;
       warn.hidden = false;

@@ -1,10 +1,11 @@
 // The map editor page: wires the model, the drawing and the server API together.
 
+import { agentColor } from "../common/agent-colors.js";
 import { apiFetch, withToken } from "../common/api.js";
 import { download, fileNameFor, readPicked } from "./files.js";
 import { borderAt, tileAt } from "./geometry.js";
 import * as model from "./model.js";
-import { agentColor, draw, drawHover, pointerToGrid } from "./render.js";
+import { draw, drawHover, pointerToGrid } from "./render.js";
 
 const $ = (id) => document.getElementById(id);
 const UNDO_LIMIT = 200;

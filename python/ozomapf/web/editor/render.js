@@ -1,15 +1,10 @@
 // Drawing the instance as SVG, in tile units (tile (x, y) covers [x, x+1] x [y, y+1]).
 
+import { agentColor } from "../common/agent-colors.js";
 import { borderSegment } from "./geometry.js";
 
 const SVG_NS = "http://www.w3.org/2000/svg";
 export const MARGIN = 0.25;
-
-const PALETTE = ["#d93025", "#1a73e8", "#188038", "#e37400", "#9334e6", "#00838f", "#c2185b", "#5d4037", "#3949ab", "#827717"];
-
-export function agentColor(index) {
-  return PALETTE[index % PALETTE.length];
-}
 
 function el(name, attrs = {}, text = null) {
   const node = document.createElementNS(SVG_NS, name);

@@ -297,3 +297,15 @@ def test_the_editors_controls_fit(chromium_browser: Browser, viewport: tuple[int
         assert b["left"] >= 0 and b["right"] <= viewport[0] + 0.5, b
         if b["inAside"]:
             assert b["right"] <= b["asideRight"] + 0.5, b
+
+
+def test_the_offered_scale_is_for_the_profile_the_option_scales(chromium_browser: Browser) -> None:
+    """A show already made with --scale 0.8 gets the same --scale to give as the unscaled one
+    (the option scales the profile, not the shown show)."""
+    offered = []
+    for made_with in (None, 0.8):
+        with display_page(chromium_browser, viewport=(1200, 800), px_per_mm=NOMINAL_PX_PER_MM) as (page, release, _):
+            release(snake_show(made_with))
+            wait_ready(page)
+            offered.append(advice(page)["scale"])
+    assert offered[0] is not None and offered[0] == offered[1], offered

@@ -58,9 +58,10 @@ export function createStatus({ show, onRotate }) {
         html += ` <button id="fit-rotate">Turn it by 90°</button>`;
       } else if (advice.kind === "scale") {
         html +=
-          ` It fits with smaller tiles${advice.rotate ? ", turned by 90°" : ""}: ` +
-          `<code data-scale="${advice.scale}">ozomapf show … --scale ${advice.scale}</code> ` +
-          `(tiles of ${fmt(advice.tileMm)} mm; a robot still fits on one).`;
+          ` It fits with smaller tiles${advice.rotate ? ", turned by 90°" : ""}: add ` +
+          `<code data-scale="${advice.scale}">--scale ${advice.scale}</code> to the command that made this page ` +
+          `(<code>ozomapf show</code>, <code>demo</code> or <code>export-show</code>; ` +
+          `tiles of ${fmt(advice.tileMm)} mm, a robot still fits on one).`;
         if (advice.rotate) html += ` <button id="fit-rotate">Turn it by 90°</button>`;
       } else {
         const [nx, ny] = advice.screens;

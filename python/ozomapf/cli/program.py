@@ -19,6 +19,7 @@ from typing import Any
 
 import ozomapf
 from ozomapf import Instance, Plan, _core
+from ozomapf.twin import evo_names
 
 from .common import (
     EXIT_FAIL,
@@ -39,6 +40,7 @@ EXAMPLES_REFLEX = """
   ozomapf program reflex --wait-for-flash -o reflex.py     Ozobot Python, starts on the red flash
   ozomapf program reflex --preset large -o reflex.ozocode  speeds of another display preset
   ozomapf program reflex --profile my.toml -o reflex.py    speeds of a display profile file
+  ozomapf program reflex --robot-name A --robot-name B -o reflex.py   reflex_A.py, reflex_B.py
 """
 
 EXAMPLES_PRIMITIVES = """
@@ -109,6 +111,13 @@ def register(subparsers: Any) -> None:
     g.add_argument("--preset", metavar="NAME", help="a display profile preset for the speed table")
     r.add_argument("--wait-for-flash", action="store_true", help="wait for the red start flash before moving")
     r.add_argument("--format", choices=["ozocode", "py"], help="the form (default: from the file name)")
+    r.add_argument(
+        "--robot-name",
+        metavar="NAME",
+        action="append",
+        help="for .py: the robot's name in the Ozobot editor, which the program opens (default Evo); "
+        "repeat for one file per robot, FILE_NAME.py",
+    )
     r.add_argument("-o", "--output", metavar="FILE", required=True, help="FILE.ozocode or FILE.py (- for stdout)")
     r.set_defaults(run=run_reflex)
 
@@ -152,10 +161,19 @@ def run_reflex(args: argparse.Namespace) -> int:
         text = _core.reflex_program(fmt, profile_toml, args.preset, args.wait_for_flash)
     except ValueError as e:
         raise CliError(str(e)) from None
-    write_output(args.output, text)
-    if args.output != "-":
-        start = "; waits for the red flash" if args.wait_for_flash else ""
-        note(f"reflex program ({fmt}){start} -> {args.output}")
+    if args.robot_name and fmt != "py":
+        raise CliError("--robot-name is for the .py form (an .ozocode program runs on the robot it is loaded onto)")
+    try:
+        files = evo_names.file_per_robot(args.output, args.robot_name or [evo_names.DEFAULT_ROBOT_NAME])
+        texts = [(evo_names.with_robot_name(text, n) if fmt == "py" else text, n, f) for n, f in files]
+    except ValueError as e:
+        raise CliError(str(e)) from None
+    for robot_text, robot, path in texts:
+        write_output(path, robot_text)
+        if path != "-":
+            start = "; waits for the red flash" if args.wait_for_flash else ""
+            robot_note = f", opens robot {robot!r}" if fmt == "py" else ""
+            note(f"reflex program ({fmt}){start}{robot_note} -> {path}")
     return EXIT_OK
 
 
@@ -196,6 +214,6 @@ def run_primitives(args: argparse.Namespace) -> int:
     out.mkdir(parents=True, exist_ok=True)
     for (name, text), (_, start, heading) in zip(programs, placements, strict=True):
         path = out / f"{re.sub(r'[^A-Za-z0-9._-]', '_', name)}.{args.format}"
-        write_output(str(path), text)
+        write_output(str(path), evo_names.with_robot_name(text, name) if args.format == "py" else text)
         note(f"{name}: start at ({start[0]},{start[1]}) facing {heading} -> {path}")
     return EXIT_OK

@@ -87,7 +87,8 @@ def _add_sim_options(p: argparse.ArgumentParser) -> argparse._ArgumentGroup:
         "--program",
         metavar="FILE",
         help="a program for every robot: an .ozocode file, or its Python form for ozobot-evo (run through "
-        "the twin's stand-in of that API) (default: the reflex program)",
+        "that library where scripts/evo-env made its Python 3.13 environment, else the twin's stand-in of it) "
+        "(default: the reflex program)",
     )
     return g
 
@@ -209,6 +210,8 @@ def run_simulate(args: argparse.Namespace) -> int:
     else:
         print(f"failure: {result.failure.describe()} ({made})")
     note(f"simulated in {elapsed:.2f} s")
+    if result.program_runtime is not None:
+        note(f"the Python program ran through {result.program_runtime}")
     if args.json is not None:
         doc = {
             "schema": "ozomapf.simulation/1",

@@ -11,15 +11,19 @@ twin (``ozomapf._core.simulate_show_controlled``) asks it for the robot's next a
 last one has completed, exactly as it asks the interpreter of an ``.ozocode`` program, so the two
 forms of one program give the same run.
 
-How: the file is executed as a module (not as ``__main__``, so its ``asyncio.run(main())`` does
-not run) with ``ozobot.evo`` and ``ozobot.linefollower`` resolved to the stand-ins below, and its
-``main()`` coroutine is driven by hand. Every API call that takes time in the world awaits a
-request; the coroutine then yields that request to :meth:`EvoProgram.step`, which returns it to
-the twin as the robot's action, and resumes the coroutine with the action's result at the next
-step (``follow_line`` returns the ways at the intersection reached, as the real one does). Calls
-that take no time (reading the colour, setting the speed) are answered at once from the twin's
-view of the robot. Only the names the published API 0.3.2 has are provided; a program that uses
-another gets an ``AttributeError`` naming it.
+This is the fallback for when Ozobot's library cannot run (it needs Python 3.13; see
+:mod:`.evo_library`, which runs the program through the real ``ozobot-evo`` and says which of
+the two ran). How: the file is executed as the main module, as the editor does, with
+``ozobot.evo`` and ``ozobot.linefollower`` resolved to the stand-ins below and an ``asyncio``
+whose ``run`` hands over the coroutine the program starts (``asyncio.run(main())``) to be
+driven by hand. Like the editor's web runtime, ``EvoHandle`` needs the robot's name. Every API
+call that takes time in the world awaits a request; the coroutine then yields that request to
+:meth:`EvoProgram.step`, which returns it to the twin as the robot's action, and resumes the
+coroutine with the action's result at the next step (``follow_line`` returns the ways at the
+intersection reached, as the real one does). Calls that take no time (reading the colour,
+setting the speed) are answered at once from the twin's view of the robot. Only the names the
+published API 0.3.2 has are provided; a program that uses another gets an ``AttributeError``
+naming it.
 
 The program is the user's own code and runs with this process's rights, as it would on their
 computer with the real library.
@@ -172,12 +176,24 @@ def _direction_name(d: Direction) -> str:
     return name
 
 
+class MissingRobotSelectorError(Exception):
+    """``ozobot.linefollower.driver.web.exceptions.MissingRobotSelectorError``: the editor's web
+    runtime opens a robot by its name only."""
+
+
 class _EvoHandle:
-    """``ozobot.evo.EvoHandle``: ``async with EvoHandle() as evo`` gives the robot."""
+    """``ozobot.evo.EvoHandle``: ``async with EvoHandle(name=...) as evo`` gives the robot."""
 
     robot: _StandInEvo
 
+    def __init__(self, *, address: str | None = None, id: str | None = None, name: str | None = None) -> None:
+        self.address, self.id, self.name = address, id, name
+
     async def __aenter__(self) -> _StandInEvo:
+        if not self.name:
+            raise MissingRobotSelectorError("name")
+        if self.address is not None or self.id is not None:
+            raise ValueError("the editor's web runtime selects a robot by name only")
         return self.robot
 
     async def __aexit__(self, *exc: object) -> None:
@@ -220,7 +236,20 @@ class EvoProgram:
         lf_mod = types.ModuleType("ozobot.linefollower")
         lf_mod.Direction = Direction  # type: ignore[attr-defined]
         lf_mod.NamedColor = NamedColor  # type: ignore[attr-defined]
-        stand_ins = {"ozobot": types.ModuleType("ozobot"), "ozobot.evo": evo_mod, "ozobot.linefollower": lf_mod}
+        # The program's `asyncio`: the stand-in's sleep, and a `run` that hands the coroutine to
+        # this controller instead of running it (the program starts itself with
+        # `asyncio.run(main())` at module level, as in the editor; nothing else is patched).
+        started: list[Coroutine[Any, Any, Any]] = []
+        shim = types.ModuleType("asyncio")
+        shim.__dict__.update(vars(asyncio))
+        shim.sleep = _sleep  # type: ignore[attr-defined]
+        shim.run = lambda main, **_: started.append(main)  # type: ignore[attr-defined]
+        stand_ins = {
+            "ozobot": types.ModuleType("ozobot"),
+            "ozobot.evo": evo_mod,
+            "ozobot.linefollower": lf_mod,
+            "asyncio": shim,
+        }
         real_import = builtins.__import__
 
         def import_(name: str, globals: Any = None, locals: Any = None, fromlist: Any = (), level: int = 0) -> Any:
@@ -229,7 +258,7 @@ class EvoProgram:
             return real_import(name, globals, locals, fromlist, level)
 
         namespace: dict[str, Any] = {
-            "__name__": "ozomapf_evo_program",
+            "__name__": "__main__",
             "__file__": filename,
             "__builtins__": {**vars(builtins), "__import__": import_},
         }
@@ -237,15 +266,11 @@ class EvoProgram:
             exec(compile(source, filename, "exec"), namespace)
         except Exception as e:
             raise _program_error(filename, e) from e
-        main = namespace.get("main")
-        if main is None or not callable(main):
-            raise ProgramError(f"{filename}: the program has no main() (an ozobot-evo program runs main())")
-        # The program's `asyncio` with the stand-in's sleep (nothing else of asyncio is patched).
-        shim = types.ModuleType("asyncio")
-        shim.__dict__.update(vars(asyncio))
-        shim.sleep = _sleep  # type: ignore[attr-defined]
-        namespace["asyncio"] = shim
-        self._coroutine: Coroutine[Any, Any, Any] = main()
+        if not started:
+            raise ProgramError(
+                f"{filename}: the program starts nothing (an ozobot-evo program ends with asyncio.run(main()))"
+            )
+        self._coroutine: Coroutine[Any, Any, Any] = started[0]
         self._done = False
 
     @classmethod

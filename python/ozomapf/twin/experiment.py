@@ -14,7 +14,7 @@ from typing import Any
 
 from .. import __version__
 from .binding import function
-from .evo_standin import EvoProgram
+from .evo_library import python_controllers
 from .noise import NoiseSpec
 from .plans import PlanSpec
 from .run import Failure, is_python_program, parse_outcome
@@ -158,8 +158,8 @@ def run_python_program(
     simulate_show = function("simulate_show_controlled")
     out: list[Failure | None] = []
     for i in range(runs):
-        controllers = [EvoProgram(program, name) for _ in plan.robot_names]
-        text: str = simulate_show(plan.show_json, controllers, noise.toml, seed, i, False)
+        with python_controllers(program, name, len(plan.robot_names)) as (controllers, _runtime):
+            text: str = simulate_show(plan.show_json, controllers, noise.toml, seed, i, False)
         out.append(parse_outcome(json.loads(text), plan.robot_names))
         if on_run is not None:
             on_run(i + 1)

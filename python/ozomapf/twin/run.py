@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 from dataclasses import dataclass, field
 from typing import Any
 
 from .binding import function
-from .evo_standin import EvoProgram
+from .evo_library import python_controllers
 from .noise import NoiseSpec, resolve_noise
 
 CLASS_NAMES: dict[str, str] = {
@@ -88,6 +89,8 @@ class RunResult:
     final_poses: list[tuple[float, float, float]] = field(default_factory=list)
     trace: dict[str, Any] | None = None
     raw: dict[str, Any] = field(default_factory=dict, repr=False)
+    #: For a Python program: what ran it (Ozobot's library, or the stand-in; evo_library.py).
+    program_runtime: str | None = field(default=None, compare=False)
 
     @property
     def success(self) -> bool:
@@ -127,18 +130,19 @@ def simulate(
     program_name: str = "program",
 ) -> RunResult:
     """One run of ``show_json`` (a compiled show) with ``program`` (the text of an ``.ozocode``
-    file, or of the program's Python form for Ozobot's ``ozobot-evo`` API, run through the
-    stand-in of :mod:`.evo_standin`; ``None``: the paper's reflex program) on every robot, with
+    file, or of the program's Python form for Ozobot's ``ozobot-evo`` API, run through that
+    library where its Python 3.13 environment is, else its stand-in: :mod:`.evo_library`;
+    ``None``: the paper's reflex program) on every robot, with
     ``noise`` (a preset name, a TOML file's path or a :class:`NoiseSpec`), seeded by ``seed``
     and ``run_index``. With ``trace`` the result carries the replay. ``program_name`` names the
     program in errors."""
     spec = noise if isinstance(noise, NoiseSpec) else resolve_noise(noise)
     names = robot_names(json.loads(show_json))
     if program is not None and is_python_program(program):
-        controllers = [EvoProgram(program, program_name) for _ in names]
-        text: str = function("simulate_show_controlled")(show_json, controllers, spec.toml, seed, run_index, trace)
-    else:
-        text = function("simulate_show")(show_json, program, spec.toml, seed, run_index, trace)
+        with python_controllers(program, program_name, len(names)) as (controllers, runtime):
+            text: str = function("simulate_show_controlled")(show_json, controllers, spec.toml, seed, run_index, trace)
+        return dataclasses.replace(parse_result(text, names), program_runtime=runtime)
+    text = function("simulate_show")(show_json, program, spec.toml, seed, run_index, trace)
     return parse_result(text, names)
 
 

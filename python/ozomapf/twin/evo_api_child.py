@@ -34,11 +34,16 @@ KEPT_PRIVATE = ("__init__", "__aenter__", "__enter__")
 def _self_attributes(fn: ast.FunctionDef | ast.AsyncFunctionDef) -> list[str]:
     out = []
     for node in ast.walk(fn):
-        targets = node.targets if isinstance(node, ast.Assign) else [node.target] if isinstance(node, ast.AnnAssign) else []
+        if isinstance(node, ast.Assign):
+            targets = node.targets
+        elif isinstance(node, ast.AnnAssign):
+            targets = [node.target]
+        else:
+            continue
         for t in targets:
-            if isinstance(t, ast.Attribute) and isinstance(t.value, ast.Name) and t.value.id == "self":
-                if not t.attr.startswith("_"):
-                    out.append(t.attr)
+            is_self = isinstance(t, ast.Attribute) and isinstance(t.value, ast.Name) and t.value.id == "self"
+            if is_self and isinstance(t, ast.Attribute) and not t.attr.startswith("_"):
+                out.append(t.attr)
     return out
 
 
@@ -56,9 +61,10 @@ def members_of(cls: ast.ClassDef) -> dict[str, str | None]:
             for t in item.targets:
                 if isinstance(t, ast.Name) and not t.id.startswith("_"):
                     members[t.id] = None
-        elif isinstance(item, ast.AnnAssign) and isinstance(item.target, ast.Name):
-            if not item.target.id.startswith("_"):
-                members[item.target.id] = ast.unparse(item.annotation)
+        elif (
+            isinstance(item, ast.AnnAssign) and isinstance(item.target, ast.Name) and not item.target.id.startswith("_")
+        ):
+            members[item.target.id] = ast.unparse(item.annotation)
     return members
 
 

@@ -1,26 +1,25 @@
 """The reflex program for Ozobot's Python runtime (``ozomapf program reflex -o reflex.py``).
 
-- API check: every module, class, function and attribute the generated file uses exists in the
-  published ``ozobot-evo`` 0.3.2 API (with ``ozobot-linefollower`` 0.3.2), as listed in
-  ``tests/data/ozobot_evo_0.3.2_api.json`` (extracted from the wheels by
-  ``tests/data/extract_ozobot_api.py``; nothing is downloaded here). Attribute chains on the
-  robot are followed through the API's type annotations (``evo.data`` is an
-  ``EvoVirtualMemory``, its ``surface_color`` a region whose ``read()`` gives a ``Sample`` with
-  ``.value``, ...).
-- Stand-in run: the ``.py`` runs through the twin's stand-in for that API
-  (``ozomapf.twin.evo_standin.EvoProgram``) against a view that answers like the interpreter's
-  scripted mock robot; its action sequence equals the ``.ozocode`` form's in the program
-  interpreter (``_core.interpret_program``). (``tests/test_twin_python_program.py`` runs both
-  forms in the twin itself.)
+- API check: every module, class, function and attribute the generated files use exists in
+  Ozobot's library, by ``ozomapf.twin.evo_check.check_python_program``: against the library
+  installed in the Python 3.13 environment of ``scripts/evo-env`` and against the recorded
+  listing of ``ozobot-evo`` 0.3.2 (``python/ozomapf/twin/evo_api_0.3.2.json``, the fallback
+  without that environment), which a test holds equal to the installed library's (and to
+  ``tests/data/ozobot_evo_0.3.2_api.json``, extracted from the wheels).
+- Runs: the ``.py`` runs through the real ``ozobot-evo`` (``evo_library.LibraryProgram``, a
+  Python 3.13 child) and through the twin's stand-in (``evo_standin.EvoProgram``) against a view
+  that answers like the interpreter's scripted mock robot; both action sequences equal the
+  ``.ozocode`` form's in the program interpreter (``_core.interpret_program``).
+  (``tests/test_twin_python_program.py`` runs both forms in the twin itself.)
+- ``--robot-name``: the program opens the robot by the name given, one file per robot.
 """
 
 from __future__ import annotations
 
-import ast
-import asyncio
 import json
 import subprocess
 import sys
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -28,180 +27,95 @@ import pytest
 
 import ozomapf
 from ozomapf import _core
+from ozomapf.twin import evo_check, evo_library
 from ozomapf.twin.evo_standin import EvoProgram
 
-API = json.loads((Path(__file__).parent / "data" / "ozobot_evo_0.3.2_api.json").read_text())
-CLASSES: dict[str, Any] = API["classes"]
-TRACK_MM = 23.0
+TESTS_LISTING = Path(__file__).parent / "data" / "ozobot_evo_0.3.2_api.json"
 
 
-def _split_type(t: str) -> tuple[str, list[str]]:
-    """``A[B[C], D]`` -> ``("A", ["B[C]", "D"])``."""
-    t = t.strip()
-    if "[" not in t:
-        return t, []
-    head, inner = t[: t.index("[")], t[t.index("[") + 1 : t.rindex("]")]
-    args, depth, cur = [], 0, ""
-    for ch in inner:
-        if ch == "," and depth == 0:
-            args.append(cur.strip())
-            cur = ""
-            continue
-        depth += ch == "["
-        depth -= ch == "]"
-        cur += ch
-    args.append(cur.strip())
-    return head, args
+@pytest.fixture(params=["installed", "recorded"])
+def listing(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> Iterator[str]:
+    """Checks against the installed library, or (no Python 3.13 environment) the recorded listing."""
+    if request.param == "recorded":
+        monkeypatch.setenv("OZOMAPF_EVO_PYTHON", "standin")
+    else:
+        assert evo_library.evo_python() is not None, "no Python 3.13 environment with ozobot-evo: run scripts/evo-env"
+    evo_check._listing.cache_clear()
+    source = evo_check.api_source()
+    assert ("recorded" in source) == (request.param == "recorded"), source
+    yield request.param
+    evo_check._listing.cache_clear()
 
 
-def _first_of_union(t: str) -> str:
-    """``A[B | C] | None`` -> ``A[B | C]``: the first member of a top-level union."""
-    depth = 0
-    for i, ch in enumerate(t):
-        depth += ch == "["
-        depth -= ch == "]"
-        if ch == "|" and depth == 0:
-            return t[:i].strip()
-    return t.strip()
+def _check(tmp_path: Path, text: str) -> list[tuple[int, int, str]]:
+    path = tmp_path / "p.py"
+    path.write_text(text, encoding="utf-8")
+    return evo_check.check_python_program(path)
 
 
-def _member(cls: str, name: str) -> tuple[bool, str | None]:
-    """Whether class ``cls`` (or a base) has ``name``, and its annotated type."""
-    seen: list[str] = [cls]
-    while seen:
-        c = seen.pop(0)
-        info = CLASSES.get(c)
-        if info is None:
-            continue
-        if name in info["members"]:
-            return True, info["members"][name]
-        seen += info["bases"]
-    return False, None
-
-
-class ApiChecker(ast.NodeVisitor):
-    """Resolves the names a generated program uses against the API listing."""
-
-    def __init__(self) -> None:
-        self.errors: list[str] = []
-        self.used: set[str] = set()
-        self.imported: dict[str, str] = {}  # local name -> class
-        self.robot_from_handle = False
-
-    def visit_ImportFrom(self, node: ast.ImportFrom) -> None:
-        mod = node.module or ""
-        names = API["modules"].get(mod)
-        if names is None:
-            self.errors.append(f"module {mod} is not part of the API")
-            return
-        for a in node.names:
-            if a.name not in names:
-                self.errors.append(f"{mod} has no {a.name}")
-            self.imported[a.asname or a.name] = a.name
-            self.used.add(f"{mod}.{a.name}")
-
-    def visit_Import(self, node: ast.Import) -> None:
-        for a in node.names:
-            if a.name != "asyncio":
-                self.errors.append(f"import {a.name}: only asyncio and the Ozobot API are expected")
-
-    def visit_AsyncWith(self, node: ast.AsyncWith) -> None:
-        for item in node.items:
-            call = item.context_expr
-            if isinstance(call, ast.Call) and isinstance(call.func, ast.Name):
-                cls = self.imported.get(call.func.id)
-                ok, ret = _member(cls or "", "__aenter__")
-                if ok and ret == "Evo" and isinstance(item.optional_vars, ast.Name):
-                    self.robot_from_handle = item.optional_vars.id == "evo"
-        self.generic_visit(node)
-
-    def type_of(self, e: ast.expr) -> str | None:
-        """The API type of an expression (``None``: not an API value)."""
-        if isinstance(e, ast.Name):
-            if e.id == "evo":
-                return "Evo"
-            return f"type:{self.imported[e.id]}" if e.id in self.imported else None
-        if isinstance(e, ast.Await):
-            return self.type_of(e.value)
-        if isinstance(e, ast.Call):
-            return self.type_of(e.func)
-        if isinstance(e, ast.Attribute):
-            if isinstance(e.value, ast.Name) and e.value.id == "asyncio":
-                if not hasattr(asyncio, e.attr):
-                    self.errors.append(f"asyncio has no {e.attr}")
-                return None
-            receiver = self.type_of(e.value)
-            if receiver is None:
-                return None
-            head, args = _split_type(receiver.removeprefix("type:"))
-            ok, ann = _member(head, e.attr)
-            self.used.add(f"{head}.{e.attr}")
-            if not ok:
-                self.errors.append(f"{head} has no attribute {e.attr!r} (line {e.lineno})")
-                return None
-            if ann == "T" and args:
-                return args[0]  # a region's read() gives its type argument
-            if ann is None or ann == "None":
-                return None
-            return _first_of_union(ann)
-        return None
-
-    def visit_Attribute(self, node: ast.Attribute) -> None:
-        self.type_of(node)
-        # Nested attributes are resolved as part of this chain.
-        for child in ast.iter_child_nodes(node):
-            if not isinstance(child, ast.Attribute):
-                self.visit(child)
-
-
-def check_api(source: str) -> ApiChecker:
-    checker = ApiChecker()
-    checker.visit(ast.parse(source))
-    return checker
+def test_the_recorded_listing_is_the_installed_librarys() -> None:
+    python = evo_library.evo_python()
+    assert python is not None, "no Python 3.13 environment with ozobot-evo: run scripts/evo-env"
+    got = subprocess.run([str(python), "-I", str(evo_check.CHILD)], capture_output=True, text=True, check=True)
+    live = json.loads(got.stdout)
+    recorded = json.loads(evo_check.RECORDED.read_text())
+    assert live["packages"] == recorded["packages"] == ["ozobot-evo 0.3.2", "ozobot-linefollower 0.3.2"]
+    assert live["modules"] == recorded["modules"] == json.loads(TESTS_LISTING.read_text())["modules"]
+    assert live["classes"] == recorded["classes"] == json.loads(TESTS_LISTING.read_text())["classes"]
+    assert "follow_line" in live["classes"]["LineFollower"]["members"]
 
 
 @pytest.mark.parametrize("flash", [False, True])
-def test_every_name_the_reflex_program_uses_is_in_the_published_api(flash: bool) -> None:
-    text = _core.reflex_program("py", wait_for_flash=flash)
-    checker = check_api(text)
-    assert checker.errors == []
-    assert checker.robot_from_handle, "the robot must come from 'async with EvoHandle() as evo'"
-    for name in [
-        "ozobot.evo.EvoHandle",
-        "Evo.follow_line",
-        "Evo.data",
-        "EvoVirtualMemory.line_following_speed",
-        "EvoVirtualMemory.surface_color",
-        "ReadableWritableRegion.write",
-        "ReadableWatchableRegion.read",
-        "Sample.value",
-        "NamedColor.RED",
-        "Direction.STRAIGHT",
+def test_every_name_the_reflex_program_uses_is_in_the_library(tmp_path: Path, listing: str, flash: bool) -> None:
+    assert _check(tmp_path, _core.reflex_program("py", wait_for_flash=flash)) == []
+
+
+def test_the_check_catches_a_misspelt_name_at_its_line_and_column(tmp_path: Path, listing: str) -> None:
+    text = _core.reflex_program("py")
+    lines = text.splitlines()
+    for old, new, what in [
+        ("line_following_speed", "line_follow_speed", "EvoVirtualMemory has no attribute 'line_follow_speed'"),
+        ("NamedColor.RED", "NamedColor.ORANGE", "NamedColor has no attribute 'ORANGE'"),
+        (").value", ").colour", "Sample has no attribute 'colour'"),
+        ("evo.follow_line(", "evo.follow_lines(", "Evo has no attribute 'follow_lines'"),
+        ("import EvoHandle", "import EvoHandel", "ozobot.evo has no EvoHandel"),
     ]:
-        assert name in checker.used, f"{name} not used: {sorted(checker.used)}"
+        at = next(i for i, line in enumerate(lines) if old in line)
+        changed = "\n".join([*lines[:at], lines[at].replace(old, new, 1), *lines[at + 1 :]]) + "\n"
+        found = _check(tmp_path, changed)
+        assert found, (old, new)
+        line, col, message = found[0]
+        assert line == at + 1 and message.startswith(what), found
+        name = new.split(".")[-1].split("(")[0].removeprefix("import ")
+        assert lines[at].replace(old, new, 1)[col - 1 :].startswith(name) or "import" in new, (col, lines[at])
+    assert _check(tmp_path, "x = (\n")[0][2].startswith("SyntaxError")
+    with pytest.raises(ozomapf.InputError, match="cannot read"):
+        evo_check.check_python_program(tmp_path / "missing.py")
 
 
-def test_the_checker_catches_a_misspelt_name() -> None:
-    text = _core.reflex_program("py").replace("line_following_speed", "line_follow_speed")
-    assert any("line_follow_speed" in e for e in check_api(text).errors)
-    text = _core.reflex_program("py").replace("NamedColor.RED", "NamedColor.ORANGE")
-    assert any("ORANGE" in e for e in check_api(text).errors)
-    text = _core.reflex_program("py").replace(".value", ".colour")
-    assert any("colour" in e for e in check_api(text).errors)
-
-
-def test_primitive_programs_in_python_use_only_the_api() -> None:
+def test_primitive_programs_in_python_use_only_the_library(tmp_path: Path, listing: str) -> None:
     instance = ozomapf.load_instance("ordering")
     from ozomapf.cli.program import solve_with_rotations
 
     plan = solve_with_rotations(instance, "m2u").plan
     assert plan is not None
-    used: set[str] = set()
+    assert ozomapf.validate(instance, plan, semantics="m2u").ok
     for _, text in _core.primitive_programs(instance, plan, None, "py"):
-        checker = check_api(text)
-        assert checker.errors == []
-        used |= checker.used
-    assert {"Evo.rotate", "Evo.follow_line", "Evo.data"} <= used
+        assert _check(tmp_path, text) == []
+        assert "await evo.rotate(" in text or "await evo.follow_line(" in text
+
+
+def test_program_reflex_writes_one_file_per_robot_name(tmp_path: Path) -> None:
+    out = tmp_path / "reflex.py"
+    cmd = [sys.executable, "-m", "ozomapf.cli", "program", "reflex", "-o", str(out)]
+    subprocess.run([*cmd, "--robot-name", "A", "--robot-name", 'Evo "2"'], check=True, capture_output=True)
+    a, b = (tmp_path / "reflex_A.py").read_text(), (tmp_path / "reflex_Evo__2_.py").read_text()
+    assert '\nROBOT_NAME = "A"\n' in a and '\nROBOT_NAME = "Evo \\"2\\""\n' in b
+    assert a.replace('"A"', '"Evo"') == _core.reflex_program("py")
+    assert a.endswith("\nasyncio.run(main())\n") and "__main__" not in a
+    assert not out.exists()
+    bad = subprocess.run([*cmd[:-2], "-o", str(tmp_path / "r.ozocode"), "--robot-name", "A"], capture_output=True)
+    assert bad.returncode == 2 and b"--robot-name is for the .py form" in bad.stderr
 
 
 # The scripted robot of ``_core.interpret_program``, as a view for the twin's stand-in.
@@ -235,11 +149,26 @@ class ScriptedView:
 WORDS = {"forward": "straight", "left": "left", "right": "right", "backward": "backward"}
 
 
-def run_in_stand_in(path: Path, colors: list[str], segments: int, max_actions: int) -> list[tuple[str, float, str]]:
-    """The actions the file takes through the twin's ozobot-evo stand-in, in the interpreter's
-    trace form."""
-    program = EvoProgram.from_file(path)
-    view = ScriptedView(colors, segments)
+def run_program(
+    path: Path, colors: list[str], segments: int, max_actions: int, runtime: str
+) -> list[tuple[str, float, str]]:
+    """The actions the file takes through the real ozobot-evo (``runtime="library"``) or the
+    twin's stand-in, in the interpreter's trace form."""
+    program: Any
+    if runtime == "library":
+        python = evo_library.evo_python()
+        assert python is not None, "no Python 3.13 environment with ozobot-evo: run scripts/evo-env"
+        program = evo_library.LibraryProgram(path.read_text(), str(path), python)
+    else:
+        program = EvoProgram.from_file(path)
+    try:
+        return _actions(program, ScriptedView(colors, segments), max_actions)
+    finally:
+        if runtime == "library":
+            program.close()
+
+
+def _actions(program: Any, view: ScriptedView, max_actions: int) -> list[tuple[str, float, str]]:
     trace: list[tuple[str, float, str]] = []
     while len(trace) < max_actions:
         action = program.step(view)
@@ -272,6 +201,7 @@ def normalised(trace: list[tuple[str, float, str]]) -> list[tuple[str, float, st
     return out
 
 
+@pytest.mark.parametrize("runtime", ["library", "stand-in"])
 @pytest.mark.parametrize(
     ("flash", "colors", "segments"),
     [
@@ -281,7 +211,7 @@ def normalised(trace: list[tuple[str, float, str]]) -> list[tuple[str, float, st
     ],
 )
 def test_the_python_form_acts_like_the_ozocode_form(
-    tmp_path: Path, flash: bool, colors: list[str], segments: int
+    tmp_path: Path, flash: bool, colors: list[str], segments: int, runtime: str
 ) -> None:
     py = tmp_path / "reflex.py"
     oz = tmp_path / "reflex.ozocode"
@@ -294,7 +224,7 @@ def test_the_python_form_acts_like_the_ozocode_form(
         )
     n = 40
     expected = _core.interpret_program(oz.read_text(), colors, segments, n)
-    got = run_in_stand_in(py, colors, segments, n)
+    got = run_program(py, colors, segments, n, runtime)
     assert normalised(got) == normalised(expected)
     kinds = {k for k, _, _ in expected}
     assert "follow_line" in kinds and "stop" in kinds
@@ -302,12 +232,14 @@ def test_the_python_form_acts_like_the_ozocode_form(
     assert speeds <= {37.0, 30.0, 23.0, 21.0} and len(speeds) >= min(2, len(set(colors)))
 
 
-def test_primitive_programs_act_alike_in_both_forms(tmp_path: Path) -> None:
+@pytest.mark.parametrize("runtime", ["library", "stand-in"])
+def test_primitive_programs_act_alike_in_both_forms(tmp_path: Path, runtime: str) -> None:
     instance = ozomapf.load_instance("3x3_2a")
     from ozomapf.cli.program import solve_with_rotations
 
     plan = solve_with_rotations(instance, "standard").plan
     assert plan is not None
+    assert ozomapf.validate(instance, plan).ok
     oz = dict(_core.primitive_programs(instance, plan, None, "ozocode"))
     py = dict(_core.primitive_programs(instance, plan, None, "py"))
     assert oz.keys() == py.keys() == {a.name for a in instance.agents}
@@ -315,6 +247,6 @@ def test_primitive_programs_act_alike_in_both_forms(tmp_path: Path) -> None:
         expected = _core.interpret_program(oz[name], ["red"], 100, 500)
         path = tmp_path / f"{name}.py"
         path.write_text(py[name])
-        got = run_in_stand_in(path, ["red"], 100, 500)
+        got = run_program(path, ["red"], 100, 500, runtime)
         assert normalised(got) == normalised(expected)
         assert expected[-1][0] == "finished"

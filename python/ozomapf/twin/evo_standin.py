@@ -191,7 +191,7 @@ class _EvoHandle:
 
     async def __aenter__(self) -> _StandInEvo:
         if not self.name:
-            raise MissingRobotSelectorError("name")
+            raise MissingRobotSelectorError("Cannot select robot, selector parameter missing: name")
         if self.address is not None or self.id is not None:
             raise ValueError("the editor's web runtime selects a robot by name only")
         return self.robot

@@ -250,3 +250,14 @@ def test_primitive_programs_act_alike_in_both_forms(tmp_path: Path, runtime: str
         got = run_program(path, ["red"], 100, 500, runtime)
         assert normalised(got) == normalised(expected)
         assert expected[-1][0] == "finished"
+
+
+def test_primitive_programs_in_python_open_the_robot_named_after_their_agent(tmp_path: Path) -> None:
+    cmd = [sys.executable, "-m", "ozomapf.cli", "program", "primitives", "3x3_2a", "--format", "py"]
+    subprocess.run([*cmd, "-o", str(tmp_path)], check=True, capture_output=True)
+    names = [a.name for a in ozomapf.load_instance("3x3_2a").agents]
+    for name in names:
+        text = (tmp_path / f"{name}.py").read_text()
+        assert f'\nROBOT_NAME = "{name}"\n' in text
+        assert "EvoHandle(name=ROBOT_NAME)" in text
+    assert len(list(tmp_path.glob("*.py"))) == len(names) == 2

@@ -10,8 +10,10 @@
 //! raises (or a malformed action) ends that robot's program and is raised from the call once
 //! the run is over. The GIL is held throughout (the controllers are Python).
 //!
-//! This is what `python/ozomapf/twin/evo_standin.py` uses to run the Python form of a program
-//! (`ozomapf program reflex -o reflex.py`) in the twin through a stand-in for `ozobot-evo`.
+//! This is what `python/ozomapf/twin/evo_library.py` uses to run the Python form of a program
+//! (`ozomapf program reflex -o reflex.py`) in the twin through Ozobot's own `ozobot-evo` (each
+//! controller relays to a Python 3.13 child running the program under the real library), and
+//! `python/ozomapf/twin/evo_standin.py`, the stand-in for that library used without Python 3.13.
 
 use crate::errors::{input_error, value_error};
 use ozomapf_program::{Action, Direction, Robot};

@@ -261,3 +261,19 @@ def test_primitive_programs_in_python_open_the_robot_named_after_their_agent(tmp
         assert f'\nROBOT_NAME = "{name}"\n' in text
         assert "EvoHandle(name=ROBOT_NAME)" in text
     assert len(list(tmp_path.glob("*.py"))) == len(names) == 2
+
+
+def test_the_check_follows_the_sync_handle_and_the_robot_passed_on(tmp_path: Path, listing: str) -> None:
+    text = (
+        "from ozobot.evo import SyncEvoHandle\n"
+        "from ozobot.linefollower import Direction\n\n\n"
+        "def go(robot):\n"
+        "    robot.follow_line(Direction.STRAIGHT)\n"
+        "    robot.data.surface_colour.read()\n\n\n"
+        'with SyncEvoHandle(name="A") as evo:\n'
+        "    go(evo)\n"
+        "    evo.follow_lines(Direction.LEFT)\n"
+    )
+    found = _check(tmp_path, text)
+    assert [(line, col) for line, col, _ in found] == [(7, 16), (12, 9)], found
+    assert "surface_colour" in found[0][2] and "follow_lines" in found[1][2]

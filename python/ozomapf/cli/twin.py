@@ -347,6 +347,11 @@ def run_experiment_cmd(args: argparse.Namespace) -> int:
         f"{len(plans)} plans x {args.runs} runs, seed {args.seed}, noise {noise.label}, "
         f"threads {args.threads or default_threads()}"
     )
+    from ozomapf.twin.evo_library import runtime_name
+    from ozomapf.twin.run import is_python_program
+
+    if program is not None and is_python_program(program):
+        note(f"the Python program runs through {runtime_name()}")
     try:
         result = twin.run_experiment(
             plans,

@@ -119,7 +119,7 @@ class _Checker(ast.NodeVisitor):
             if isinstance(item, (ast.Import, ast.ImportFrom)):
                 self.visit(item)
         for item in ast.walk(node):
-            if isinstance(item, ast.AsyncWith):
+            if isinstance(item, (ast.AsyncWith, ast.With)):
                 self.bind_handles(item)
         self.pass_robot(node)
         for item in node.body:
@@ -145,11 +145,12 @@ class _Checker(ast.NodeVisitor):
             else:
                 self.imported[a.asname or a.name] = a.name
 
-    def bind_handles(self, node: ast.AsyncWith) -> None:
+    def bind_handles(self, node: ast.AsyncWith | ast.With) -> None:
+        enter = "__aenter__" if isinstance(node, ast.AsyncWith) else "__enter__"
         for item in node.items:
             call = item.context_expr
             if isinstance(call, ast.Call) and isinstance(call.func, ast.Name) and call.func.id in self.imported:
-                ok, ret = self.member(self.imported[call.func.id], "__aenter__")
+                ok, ret = self.member(self.imported[call.func.id], enter)
                 if ok and ret and isinstance(item.optional_vars, ast.Name):
                     self.typed[item.optional_vars.id] = ret
 

@@ -1,7 +1,8 @@
 //! What decides a robot's actions. The twin's robots run their programs through the
 //! interpreter of the very `.ozocode` files users load ([`Interpreter`] is a [`Controller`]);
-//! a program that lives outside Rust (the Python form of a program run through the `ozobot-evo`
-//! stand-in of `python/ozomapf/twin/evo_standin.py`) plugs in as another controller.
+//! a program that lives outside Rust (the Python form of a program run through Ozobot's
+//! `ozobot-evo`, `python/ozomapf/twin/evo_library.py`, or its stand-in) plugs in as another
+//! controller.
 //!
 //! A controller is asked for the robot's next action whenever the previous one has completed
 //! (as [`Interpreter::step`] is), and reads the sensors and sets the firmware's line-following

@@ -97,7 +97,8 @@ def _add_sim_options(p: argparse.ArgumentParser) -> argparse._ArgumentGroup:
         "--program",
         metavar="FILE",
         help="a program for every robot: an .ozocode file, or its Python form for ozobot-evo (run through "
-        "the twin's stand-in of that API) (default: the reflex program)",
+        "that library where scripts/evo-env made its Python 3.13 environment, else the twin's stand-in of it) "
+        "(default: the reflex program)",
     )
     return g
 
@@ -233,6 +234,8 @@ def run_simulate(args: argparse.Namespace) -> int:
     else:
         print(f"failure: {result.failure.describe()} ({made})")
     note(f"simulated in {elapsed:.2f} s")
+    if result.program_runtime is not None:
+        note(f"the Python program ran through {result.program_runtime}")
     if args.json is not None:
         doc = {
             "schema": "ozomapf.simulation/1",
@@ -368,6 +371,11 @@ def run_experiment_cmd(args: argparse.Namespace) -> int:
         f"{len(plans)} plans x {args.runs} runs, seed {args.seed}, noise {noise.label}, "
         f"threads {args.threads or default_threads()}"
     )
+    from ozomapf.twin.evo_library import runtime_name
+    from ozomapf.twin.run import is_python_program
+
+    if program is not None and is_python_program(program):
+        note(f"the Python program runs through {runtime_name()}")
     try:
         result = twin.run_experiment(
             plans,

@@ -154,13 +154,14 @@ def run_python_program(
 ) -> list[Failure | None]:
     """:func:`run_plan` for a program in its Python form: the runs one after the other in this
     thread (the program is Python code the twin calls back), each seeded like the others."""
-    from .evo_standin import EvoProgram  # only for Python programs: it imports asyncio
+    # Only for Python programs: the runtimes import asyncio and subprocess machinery.
+    from .evo_library import python_controllers
 
     simulate_show = function("simulate_show_controlled")
     out: list[Failure | None] = []
     for i in range(runs):
-        controllers = [EvoProgram(program, name) for _ in plan.robot_names]
-        text: str = simulate_show(plan.show_json, controllers, noise.toml, seed, i, False)
+        with python_controllers(program, name, len(plan.robot_names)) as (controllers, _runtime):
+            text: str = simulate_show(plan.show_json, controllers, noise.toml, seed, i, False)
         out.append(parse_outcome(json.loads(text), plan.robot_names))
         if on_run is not None:
             on_run(i + 1)

@@ -6,6 +6,7 @@ from pathlib import Path
 
 import pytest
 from conftest import DATA, run_cli
+from optimal_costs import optimal_soc
 
 import ozomapf
 
@@ -37,7 +38,7 @@ def test_plan_json_to_foreign_and_back(tmp_path: Path, snake_json: Path, fmt: st
     original = ozomapf.read_plan(snake_json).plan
     again = ozomapf.read_plan(back).plan
     assert [trimmed(p) for p in again.paths] == [trimmed(p) for p in original.paths]
-    assert ozomapf.validate(inst, again, "m2u").soc == 99
+    assert ozomapf.validate(inst, again, "m2u").soc == optimal_soc("snake", "m2u")
 
 
 def test_foreign_plan_needs_an_instance(tmp_path: Path, snake_json: Path) -> None:

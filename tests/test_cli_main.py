@@ -10,6 +10,7 @@ from pathlib import Path
 
 import pytest
 from conftest import run_cli
+from optimal_costs import optimal_soc
 
 import ozomapf
 from ozomapf import cli
@@ -54,7 +55,8 @@ def test_a_listed_module_whose_own_import_fails_is_not_hidden(monkeypatch: pytes
 def test_console_script_and_python_m(tmp_path: Path) -> None:
     exe = shutil.which("ozomapf") or str(Path(sys.executable).parent / "ozomapf")
     p = subprocess.run([exe, "solve", "ordering", "--format", "lacam"], capture_output=True, text=True, timeout=60)
-    assert p.returncode == 0 and p.stdout.startswith("agents=3") and "sum-of-costs 15" in p.stderr
+    best = optimal_soc("ordering", "standard")
+    assert p.returncode == 0 and p.stdout.startswith("agents=3") and f"sum-of-costs {best}" in p.stderr
     m = subprocess.run([sys.executable, "-m", "ozomapf.cli", "info", "ordering"], capture_output=True, text=True)
     assert m.returncode == 0 and "agents:     3" in m.stdout
     # A closed pipe (ozomapf ... | head -1) ends quietly.

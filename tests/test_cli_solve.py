@@ -11,6 +11,7 @@ from pathlib import Path
 import mapfcheck
 import pytest
 from conftest import DATA, run_cli
+from optimal_costs import optimal_soc
 
 import ozomapf
 
@@ -41,6 +42,7 @@ def test_paper_maps_solve_and_pass_both_checkers(tmp_path: Path, name: str, sema
     assert verdict.ok, verdict.violation
     independent = independent_check(instance, plan, semantics)
     assert independent == ("ok", verdict.soc, verdict.makespan)
+    assert verdict.soc == optimal_soc(f"{name}.ozomap", semantics)
     # The validator's and the CLI's word agree.
     v = run_cli("validate", instance, plan, "--semantics", semantics)
     assert v.code == 0 and v.out.startswith(f"ok: sum-of-costs {verdict.soc}, makespan {verdict.makespan}")
@@ -64,13 +66,14 @@ def test_m2u_costs_at_least_standard() -> None:
         assert std.cost is not None and m2u.cost is not None and m2u.cost >= std.cost
 
 
-def test_movingai_empty_8_8_even_1_k8_is_46(tmp_path: Path) -> None:
+def test_movingai_empty_8_8_even_1_k8_is_optimal(tmp_path: Path) -> None:
     plan = tmp_path / "m.txt"
     m, scen = DATA / "empty-8-8.map", DATA / "empty-8-8-even-1.scen"
     r = run_cli("solve", m, "--scen", scen, "--agents", 8, "--format", "lacam", "-o", plan)
     assert r.code == 0, r.err
-    assert "8 agents, sum-of-costs 46," in r.err
-    assert independent_check(m, plan, "standard", scen, 8)[:2] == ("ok", 46)
+    best = optimal_soc("empty-8-8.map", "standard", 8)
+    assert f"8 agents, sum-of-costs {best}," in r.err
+    assert independent_check(m, plan, "standard", scen, 8)[:2] == ("ok", best)
 
 
 def test_plan_goes_to_stdout_as_json_by_default() -> None:
@@ -79,7 +82,7 @@ def test_plan_goes_to_stdout_as_json_by_default() -> None:
     doc = json.loads(r.out)
     assert doc["schema"].startswith("ozomapf.plan/") and doc["semantics"] == "standard"
     assert doc["instance"]["title"] == "snake"
-    assert "sum-of-costs 84" in r.err
+    assert f"sum-of-costs {optimal_soc('snake', 'standard')}" in r.err
 
 
 @pytest.mark.parametrize("fmt", ["json", "lacam", "cbsh", "boox"])
@@ -89,7 +92,7 @@ def test_every_plan_format_is_written_and_reads_back(tmp_path: Path, fmt: str) -
     assert r.code == 0, r.err
     assert ozomapf._core.detect_plan_format(out.read_text()) == fmt
     v = run_cli("validate", "swap", out)
-    assert v.code == 0 and "sum-of-costs 49" in v.out, v.out + v.err
+    assert v.code == 0 and f"sum-of-costs {optimal_soc('swap', 'standard')}" in v.out, v.out + v.err
 
 
 def test_seed_and_time_limit_options_are_accepted() -> None:
@@ -140,8 +143,10 @@ def test_output_into_a_missing_folder_is_an_input_error(tmp_path: Path) -> None:
 def test_api_solve_result() -> None:
     inst = ozomapf.load_instance("ordering")
     res = ozomapf.solve(inst, semantics="m2u")
-    assert res.solved and res.semantics == "m2u" and res.cost == 21
-    assert res.stats["expanded"] >= 1 and res.lower_bound <= 21
+    best = optimal_soc("ordering", "m2u")
+    assert res.solved and res.semantics == "m2u" and res.cost == best
+    assert res.plan is not None and ozomapf.validate(inst, res.plan, semantics="m2u").soc == best
+    assert res.stats["expanded"] >= 1 and res.lower_bound <= best
     timed_out = ozomapf.solve(ozomapf.load_instance("swap"), semantics="m2u", time_limit=1e-6)
     assert not timed_out.solved and timed_out.no_plan is not None
     assert timed_out.no_plan.kind == "time_limit" and timed_out.no_plan.lower_bound > 0

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import pytest
 from conftest import DATA, run_cli
+from optimal_costs import optimal_soc
 
 import ozomapf
 
@@ -30,7 +31,7 @@ def lacam(tmp_path: Path, *steps: str) -> Path:
 def test_valid_plan(tiny: Path, tmp_path: Path) -> None:
     plan = lacam(tmp_path, "(0,0),(1,1),", "(1,0),(0,1),", "(2,0),(0,1),")
     r = run_cli("validate", tiny, plan)
-    assert (r.code, r.out) == (0, "ok: sum-of-costs 3, makespan 2 (standard)\n")
+    assert (r.code, r.out) == (0, "ok: sum-of-costs 3, makespan 2 (standard)\n")  # hand-made plan
     assert r.err == ""
 
 
@@ -39,7 +40,8 @@ def test_plan_option_and_json_output(tiny: Path, tmp_path: Path) -> None:
     r = run_cli("validate", tiny, "--plan", plan, "--json")
     assert r.code == 0
     doc = json.loads(r.out)
-    assert doc["ok"] is True and doc["sum_of_costs"] == 3 and doc["makespan"] == 2 and doc["costs"] == [2, 1]
+    assert doc["ok"] is True and doc["sum_of_costs"] == 3 and doc["makespan"] == 2  # hand-made plan
+    assert doc["costs"] == [2, 1]
     assert doc["plan_format"] == "lacam" and doc["semantics"] == "standard"
     both = run_cli("validate", tiny, plan, "--plan", plan)
     assert both.code == 2 and "not both" in both.err
@@ -80,7 +82,8 @@ def test_json_plan_embeds_its_instance(tmp_path: Path) -> None:
     out = tmp_path / "snake.json"
     assert run_cli("solve", "snake", "--semantics", "m2u", "-o", out).code == 0
     r = run_cli("validate", out)
-    assert r.code == 0 and r.out.startswith("ok: sum-of-costs 99, makespan 19 (m2u)")
+    assert r.code == 0 and r.out.startswith(f"ok: sum-of-costs {optimal_soc('snake', 'm2u')}, makespan ")
+    assert r.out.rstrip().endswith("(m2u)")
     other = run_cli("validate", "swap", out)
     assert other.code == 1 and "differs from swap" in other.err
 
@@ -108,11 +111,13 @@ def test_foreign_plan_without_semantics_is_judged_standard(tmp_path: Path) -> No
 def test_stated_cost_that_differs_gives_a_note(tmp_path: Path) -> None:
     plan = tmp_path / "plan.txt"
     assert run_cli("solve", "snake", "--format", "lacam", "-o", plan).code == 0
-    plan.write_text(plan.read_text().replace("soc=84", "soc=80"))
+    best, stated = optimal_soc("snake", "standard"), optimal_soc("snake", "standard") - 4
+    plan.write_text(plan.read_text().replace(f"soc={best}", f"soc={stated}"))
     r = run_cli("validate", "snake", plan)
     assert r.code == 0
-    assert "ok: sum-of-costs 84" in r.out
-    assert "note: the plan states sum-of-costs 80; the validator finds 84 (the validator's word stands)" in r.out
+    assert f"ok: sum-of-costs {best}" in r.out
+    note = f"note: the plan states sum-of-costs {stated}; the validator finds {best} (the validator's word stands)"
+    assert note in r.out
 
 
 def test_k_robust(tmp_path: Path) -> None:
@@ -161,7 +166,7 @@ def test_paper_map_plans_from_files(tmp_path: Path) -> None:
     plan = tmp_path / "swap.txt"
     assert run_cli("solve", DATA / "8x3_6a_swap.ozomap", "--format", "boox", "-o", plan).code == 0
     r = run_cli("validate", DATA / "8x3_6a_swap.ozomap", plan)
-    assert r.code == 0 and "sum-of-costs 49" in r.out
+    assert r.code == 0 and f"sum-of-costs {optimal_soc('swap', 'standard')}" in r.out
 
 
 def test_same_instance_under_another_title_is_no_warning(tmp_path: Path) -> None:

@@ -42,6 +42,7 @@ OPTIMA = [
     Optimum("5x5_4a_rotation.ozomap", "standard", 32, ("sic", "pymapf", "sat", "brute-force")),
     Optimum("5x5_4a_rotation.ozomap", "m2u", 32, ("sic", "sat", "brute-force")),
     Optimum("empty-8-8.map", "standard", 46, ("sic", "pymapf"), scen="empty-8-8-even-1.scen", agents=8),
+    Optimum("empty-8-8.map", "standard", 74, ("pymapf", "sat"), scen="empty-8-8-even-1.scen", agents=16),
 ]
 
 # The short names the command line knows for the paper's maps.

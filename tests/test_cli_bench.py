@@ -1,62 +1,14 @@
 """``ozomapf bench``: child processes with peak memory, solver options in the rows and the CSV,
-and ``--compare pymapf`` (against a stand-in package with pymapf's interface, so that the test
-needs no download; the real comparison is in the README)."""
+and ``--compare pymapf`` against the real pymapf 0.9.0 (the ``bench`` extra)."""
 
 from __future__ import annotations
 
 import csv
-import textwrap
 from pathlib import Path
 from typing import Any
 
-import pytest
 from conftest import DATA, run_cli
-
-FAKE_PYMAPF = '''
-"""A stand-in with pymapf 0.9's interface: every agent walks its Manhattan distance."""
-import time
-
-
-class GridMap:
-    def __init__(self, rows):
-        self.rows = [list(r) for r in rows]
-
-
-class Agent:
-    def __init__(self, name, start, goal):
-        self.name, self.start, self.goal = name, start, goal
-
-
-class MAPFProblem:
-    def __init__(self, grid, agents):
-        self.grid, self.agents = grid, agents
-
-
-class Solution:
-    def __init__(self, soc):
-        self.sum_of_costs = soc
-
-
-class ConflictBasedSearch:
-    def __init__(self, heuristic="manhattan", max_expansions=10000, time_limit=None):
-        self.time_limit = time_limit
-
-    def solve(self, problem, observer=None):
-        if len(problem.agents) > 4:
-            time.sleep(self.time_limit + 0.05)
-            return None
-        return Solution(sum(abs(a.start[0] - a.goal[0]) + abs(a.start[1] - a.goal[1]) for a in problem.agents))
-'''
-
-
-@pytest.fixture
-def fake_pymapf(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
-    pkg = tmp_path / "fake" / "pymapf"
-    pkg.mkdir(parents=True)
-    (pkg / "__init__.py").write_text(textwrap.dedent(FAKE_PYMAPF))
-    monkeypatch.syspath_prepend(str(tmp_path / "fake"))
-    monkeypatch.setenv("PYTHONPATH", str(tmp_path / "fake"))
-    return pkg
+from optimal_costs import optimal_soc
 
 
 def test_bench_rows_have_memory_and_the_solver(tmp_path: Path) -> None:
@@ -88,29 +40,25 @@ def test_bench_makespan_and_k_robust_m2u(tmp_path: Path) -> None:
     assert all(row["success"] == "True" and int(row["makespan"]) <= int(row["soc"]) for row in rows)
 
 
-def test_bench_compare_pymapf_side_by_side(tmp_path: Path, fake_pymapf: Path) -> None:
+def test_bench_compare_pymapf_side_by_side(tmp_path: Path) -> None:
     out = tmp_path / "b.csv"
+    # 8 agents solve at their individual shortest paths; 16 need a detour (74, SIC 72), so pymapf's
+    # CBS resolves conflicts. It takes about 2 s of a 300 s limit: both solve on any machine.
     r = run_cli(
-        "bench", DATA / "empty-8-8.map", "--scen-dir", DATA, "--agents", "2,4,6,8,10", "--time-limit", "0.5",
-        "--compare", "pymapf", "--csv", out, "--repeat-under", "0.2",
+        "bench", DATA / "empty-8-8.map", "--scen-dir", DATA, "--agents", "8,16", "--time-limit", 300,
+        "--compare", "pymapf", "--csv", out, "--repeat-under", "1e-9",
     )  # fmt: skip
     assert r.code == 0, r.err
     rows = list(csv.DictReader(out.open()))
-    ours = [(row["agents"], row["success"]) for row in rows if row["solver"] == "ozomapf"]
-    theirs = [(row["agents"], row["success"]) for row in rows if row["solver"] == "pymapf"]
-    assert ours == [(k, "True") for k in ["2", "4", "6", "8", "10"]]
-    # The stand-in fails from 5 agents on; after two failures it is not run any more.
-    assert theirs == [("2", "True"), ("4", "True"), ("6", "False"), ("8", "False")]
-    # Quick solves are warmed up, then timed up to 11 times (the median is reported), failures
-    # once (how many fit in the time is the machine's business; median_time's own test counts).
-    quick = [int(row["runs"]) for row in rows if row["success"] == "True"]
-    assert all(1 <= n <= 11 for n in quick) and max(quick) > 1, quick
-    assert {row["runs"] for row in rows if row["success"] == "False"} == {"1"}
-    assert "pymapf: 2 of 4 solved" in r.out
-    assert "both solved 2: pymapf/ozomapf time ratio" in r.out
+    got = [(row["solver"], row["agents"], row["success"], row["soc"], row["runs"]) for row in rows]
+    best = {k: str(optimal_soc("empty-8-8.map", "standard", int(k))) for k in ["8", "16"]}
+    # A solve slower than --repeat-under is timed once.
+    assert got == [(solver, k, "True", best[k], "1") for k in ["8", "16"] for solver in ["ozomapf", "pymapf"]]
+    assert "2 of 2 solved" in r.out and "pymapf: 2 of 2 solved" in r.out
+    assert "both solved 2: pymapf/ozomapf time ratio" in r.out and "equal sum of costs on 2 of 2" in r.out
 
 
-def test_bench_compare_needs_standard_soc(fake_pymapf: Path) -> None:
+def test_bench_compare_needs_standard_soc() -> None:
     r = run_cli("bench", DATA / "empty-8-8.map", "--scen-dir", DATA, "--compare", "pymapf", "--semantics", "m2u")
     assert r.code == 2 and "standard semantics" in r.err
 

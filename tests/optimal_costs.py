@@ -41,6 +41,8 @@ OPTIMA = [
     Optimum("5x3_3a_ordering.ozomap", "m2u", 21, ("sat", "brute-force")),
     Optimum("5x5_4a_rotation.ozomap", "standard", 32, ("sic", "pymapf", "sat", "brute-force")),
     Optimum("5x5_4a_rotation.ozomap", "m2u", 32, ("sic", "sat", "brute-force")),
+    Optimum("3x3_2a.ozomap", "standard", 5, ("pymapf", "sat", "brute-force")),
+    Optimum("3x3_2a.ozomap", "m2u", 6, ("sat", "brute-force")),
     Optimum("empty-8-8.map", "standard", 46, ("sic", "pymapf"), scen="empty-8-8-even-1.scen", agents=8),
     Optimum("empty-8-8.map", "standard", 74, ("pymapf", "sat"), scen="empty-8-8-even-1.scen", agents=16),
 ]

@@ -11,7 +11,8 @@ SIC + delta has each agent's cost at most its distance + delta <= T, so the hori
 
 Semantics, as mapfcheck states them: both forbid two agents on one tile; standard also forbids two
 agents swapping tiles along an edge; m2u (move to unoccupied) forbids moving onto a tile occupied one
-step before.
+step before. K-robustness (Atzmon et al. 2018), as ozomapf's validator states it: no agent on a tile
+another agent stood on within the last K steps.
 """
 
 from __future__ import annotations
@@ -45,7 +46,12 @@ def _distances(source: Cell, nbr: dict[Cell, list[Cell]]) -> dict[Cell, int]:
 
 
 def optimal_soc(
-    starts: list[Cell], goals: list[Cell], edges: set[tuple[Cell, Cell]], semantics: str, max_delta: int = 60
+    starts: list[Cell],
+    goals: list[Cell],
+    edges: set[tuple[Cell, Cell]],
+    semantics: str,
+    max_delta: int = 60,
+    k_robust: int = 0,
 ) -> SatOptimum:
     """The optimal sum of costs and a plan of that cost; ValueError if none within max_delta."""
     if semantics not in ("standard", "m2u"):
@@ -61,13 +67,13 @@ def optimal_soc(
         raise ValueError("an agent cannot reach its goal")
     lengths = [int(d or 0) for d in dist]
     for delta in range(max_delta + 1):
-        found = _solve_delta(starts, goals, cells, nbr, from_start, to_goal, lengths, delta, semantics)
+        found = _solve_delta(starts, goals, cells, nbr, from_start, to_goal, lengths, delta, semantics, k_robust)
         if found is not None:
             return SatOptimum(sum(lengths) + delta, found)
     raise ValueError(f"no plan within {max_delta} above the sum of individual costs")
 
 
-def _solve_delta(starts, goals, cells, nbr, from_start, to_goal, dist, delta, semantics):
+def _solve_delta(starts, goals, cells, nbr, from_start, to_goal, dist, delta, semantics, k_robust):
     n = len(starts)
     horizon = max(dist, default=0) + delta
     var: dict[tuple[int, Cell, int], int] = {}
@@ -103,6 +109,10 @@ def _solve_delta(starts, goals, cells, nbr, from_start, to_goal, dist, delta, se
             # Nobody enters v at t + 1 if another agent was on v at t.
             for i, x in by_cell.get((v, t + 1), []):
                 clauses.extend([-x, -y] for j, y in xs if j != i)
+        for d in range(1, k_robust + 1):
+            # Nobody on v at t + d (d <= K) if another agent was on v at t.
+            for i, x in by_cell.get((v, t + d), []):
+                clauses.extend([-x, -y] for j, y in xs if j != i)
     if semantics == "standard":
         for (i, u, t), x in var.items():
             for v in nbr.get(u, []):
@@ -136,3 +146,18 @@ def _solve_delta(starts, goals, cells, nbr, from_start, to_goal, dist, delta, se
     for t in range(horizon + 1):
         steps.append([next(v for v, x in at[i, t] if x in model) for i in range(n)])
     return steps
+
+
+def checked_optimum(path: str, semantics: str, k_robust: int = 0) -> int:
+    """The optimal sum of costs of the .ozomap file `path`, its plan checked by mapfcheck (and for
+    K-robustness by the check below): the form the tests use."""
+    import mapfcheck
+
+    starts, goals, edges = mapfcheck.load_ozomap(path)
+    got = optimal_soc(starts, goals, edges, semantics, k_robust=k_robust)
+    verdict = mapfcheck.check(starts, goals, edges, got.steps, semantics)
+    assert verdict[:2] == ("ok", got.soc), verdict
+    for t, step in enumerate(got.steps):
+        for later in got.steps[t + 1 : t + 1 + k_robust]:
+            assert all(later[i] != c for i in range(len(step)) for j, c in enumerate(step) if j != i), t
+    return got.soc

@@ -120,6 +120,10 @@ def test_sat_oracle_agrees_with_the_brute_force_and_pymapf_on_random_grids() -> 
                 continue
             best[semantics] = sat_soc(starts, goals, edges, semantics)
             assert best[semantics] == brute, (inst, semantics)
+            if semantics == "m2u":
+                # 1-robustness forbids exactly what m2u forbids beyond standard: the same optimum.
+                robust = oracle_sat.optimal_soc(starts, goals, edges, "standard", k_robust=1)
+                assert robust.soc == brute, inst
             compared[semantics] += 1
         if "standard" in best:
             assert pymapf_soc(starts, goals, edges) == best["standard"], inst

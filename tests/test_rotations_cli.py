@@ -9,6 +9,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from optimal_costs import optimal_soc
 
 import ozomapf
 from ozomapf import _core
@@ -53,6 +54,9 @@ def test_start_heading_and_the_visualizer_form(tmp_path: Path) -> None:
     assert not validate_with_rotations(instance, plan, "standard", "down").ok
     free = solve_with_rotations(instance, "standard")
     fixed = solve_with_rotations(instance, "standard", "up")
+    assert free.plan is not None and fixed.plan is not None
+    assert validate_with_rotations(instance, free.plan, "standard").soc == free.cost
+    assert validate_with_rotations(instance, fixed.plan, "standard", "up").soc == fixed.cost
     assert free.cost is not None and fixed.cost is not None and free.cost <= fixed.cost
     r = cli("solve", "3x3_2a", "--start-heading", "up")
     assert r.returncode == 2 and "--rotations" in r.stderr
@@ -96,20 +100,34 @@ def test_program_primitives_writes_one_file_per_robot(tmp_path: Path) -> None:
     compile(text, "a.py", "exec")
 
 
-def test_program_primitives_refuses_a_plan_without_rotations(tmp_path: Path) -> None:
-    plan = tmp_path / "plain.json"
-    assert cli("solve", "3x3_2a", "-o", str(plan)).returncode == 0
-    pf = ozomapf.read_plan(plan)
-    assert pf.instance is not None
-    r = cli("program", "primitives", str(plan), "-o", str(tmp_path / "p"))
-    turns = False
-    for path in pf.plan.paths:
+def turns(plan: ozomapf.Plan) -> int:
+    """How many times the plan's paths change direction (waits aside)."""
+    count = 0
+    for path in plan.paths:
         dirs = [(b[0] - a[0], b[1] - a[1]) for a, b in itertools.pairwise(path) if a != b]
-        turns |= any(x != y for x, y in itertools.pairwise(dirs))
-    if turns:
-        assert r.returncode == 2 and "--rotations" in r.stderr, r.stderr
-    else:
-        assert r.returncode == 0, r.stderr
+        count += sum(x != y for x, y in itertools.pairwise(dirs))
+    return count
+
+
+def test_program_primitives_refuses_a_plan_without_rotations(tmp_path: Path) -> None:
+    # A robot from one corner of a 2x2 square to the other turns once on every shortest path.
+    corner = tmp_path / "corner.toml"
+    corner.write_text(ozomapf.write_instance(ozomapf.Instance(2, 2, [("a", (0, 0), (1, 1))]), "native"))
+    plan = tmp_path / "turning.json"
+    assert cli("solve", str(corner), "-o", str(plan)).returncode == 0
+    pf = ozomapf.read_plan(plan)
+    assert pf.instance is not None and ozomapf.validate(pf.instance, pf.plan).soc == 2 and turns(pf.plan) == 1
+    r = cli("program", "primitives", str(plan), "-o", str(tmp_path / "p"))
+    assert r.returncode == 2 and "--rotations" in r.stderr, r.stderr
+    # On 3x3_2a (a plus sign) both robots cross the centre straight: any turn would take a detour
+    # of two steps more than the optimum. A plan without turns needs no headings.
+    straight = tmp_path / "straight.json"
+    assert cli("solve", "3x3_2a", "-o", str(straight)).returncode == 0
+    pf = ozomapf.read_plan(straight)
+    assert pf.instance is not None and turns(pf.plan) == 0
+    assert ozomapf.validate(pf.instance, pf.plan).soc == optimal_soc("3x3_2a.ozomap", "standard")
+    r = cli("program", "primitives", str(straight), "-o", str(tmp_path / "p"))
+    assert r.returncode == 0, r.stderr
     bad = tmp_path / "bad.toml"
     bad.write_text("tile_mm = -3\n")
     r = cli("program", "primitives", "ordering", "--timing", str(bad), "-o", str(tmp_path / "q"))
@@ -141,8 +159,9 @@ def test_program_primitives_for_the_paper_maps(tmp_path: Path, semantics: str) -
         out = tmp_path / f"{name}-{semantics}"
         r = cli("program", "primitives", name, "--semantics", semantics, "--time-limit", "60", "-o", str(out))
         assert r.returncode == 0, (name, r.stderr)
-        plan = solve_with_rotations(ozomapf.load_instance(name), semantics).plan
-        assert plan is not None
+        instance = ozomapf.load_instance(name)
+        plan = solve_with_rotations(instance, semantics).plan
+        assert plan is not None and validate_with_rotations(instance, plan, semantics).ok
         headings = _core.plan_headings(plan)
         assert headings is not None
         for path, heads, agent in zip(plan.paths, headings, plan.names, strict=True):

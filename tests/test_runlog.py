@@ -167,7 +167,7 @@ def test_a_killed_writer_loses_no_committed_record(tmp_path: Path, attempt: int)
     returned; SIGKILL at a random moment; afterwards the file opens, passes integrity_check and
     holds every printed record, intact."""
     path = tmp_path / "runs.sqlite3"
-    rng = random.Random(attempt * 7919 + int(time.time()))
+    rng = random.Random(attempt * 7919)  # six moments, the same each run
     delay_s = rng.uniform(0.3, 1.5)
     child = subprocess.Popen(
         [sys.executable, "-c", WRITER, str(path)],

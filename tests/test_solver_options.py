@@ -1,6 +1,7 @@
 """The solver options through the binding and ``ozomapf solve``: bounded suboptimality,
 makespan, K-robustness and the CBS variants, each plan checked by the validator and the costs
-against the brute-force reference."""
+against independent oracles: the brute force, the proven optima of tests/optimal_costs.py and, for
+K-robustness, the SAT encoding of tests/oracle_sat.py."""
 
 from __future__ import annotations
 
@@ -9,6 +10,8 @@ from pathlib import Path
 
 import pytest
 from conftest import DATA, run_cli
+from optimal_costs import optimal_soc
+from oracle_sat import checked_optimum
 
 import ozomapf
 from ozomapf import _core
@@ -25,6 +28,7 @@ def test_variants_match_brute_force(name: str, semantics: str) -> None:
     for heuristic, targets in [("cg", True), ("wdg", True), ("zero", False)]:
         r = _core.solve(inst, semantics, 30.0, 0, heuristic=heuristic, targets=targets)
         assert r.solved and r.cost == best and r.lower_bound == best, (heuristic, targets)
+        assert r.plan is not None and ozomapf.validate(inst, r.plan, semantics=semantics).soc == best
     sub = _core.solve(inst, semantics, 30.0, 0, suboptimality=1.5)
     assert sub.solved and sub.plan is not None and sub.cost is not None
     assert sub.lower_bound <= best <= sub.cost <= 1.5 * sub.lower_bound
@@ -43,8 +47,8 @@ def test_makespan_and_k_robust(semantics: str) -> None:
     assert ms.plan.objective == "makespan"
     robust = _core.solve(inst, semantics, 30.0, k_robust=1)
     assert robust.plan is not None and robust.cost is not None and soc.cost is not None
-    assert ozomapf.validate(inst, robust.plan, semantics=semantics, k_robust=1).ok
-    assert robust.cost >= soc.cost
+    assert ozomapf.validate(inst, robust.plan, semantics=semantics, k_robust=1).soc == robust.cost
+    assert robust.cost == checked_optimum(str(DATA / "10x2_6a_snake.ozomap"), semantics, k_robust=1)
 
 
 def test_bad_options_are_value_errors() -> None:
@@ -61,6 +65,7 @@ def test_cli_solve_options(tmp_path: Path, name: str) -> None:
     plain = run_cli("solve", instance, "-o", tmp_path / "plain.json")
     assert plain.code == 0, plain.err
     base = ozomapf.validate(inst, ozomapf.read_plan(tmp_path / "plain.json", inst).plan)
+    assert base.soc == optimal_soc(f"{name}.ozomap", "standard")
     sub = run_cli("solve", instance, "--suboptimality", "1.2", "-o", tmp_path / "sub.json")
     assert sub.code == 0 and "lower bound" in sub.err and "eecbs" in sub.err, sub.err
     v = ozomapf.validate(inst, ozomapf.read_plan(tmp_path / "sub.json", inst).plan)
@@ -71,14 +76,14 @@ def test_cli_solve_options(tmp_path: Path, name: str) -> None:
     assert doc["objective"] == "makespan"
     v = ozomapf.validate(inst, ozomapf.read_plan(tmp_path / "ms.json", inst).plan)
     assert v.ok and v.makespan <= base.makespan
+    # Every map has a 1-robust plan (the SAT oracle finds the optimum); CBS finds one of that cost
+    # in well under a second (the time limit is not what the test is about).
     rob = run_cli(
-        "solve", instance, "--k-robust", "1", "--solver", "icbs", "--time-limit", "5", "-o", tmp_path / "k.json"
+        "solve", instance, "--k-robust", "1", "--solver", "icbs", "--time-limit", "300", "-o", tmp_path / "k.json"
     )
-    if rob.code == 0:
-        v = ozomapf.validate(inst, ozomapf.read_plan(tmp_path / "k.json", inst).plan, k_robust=1)
-        assert v.ok and v.soc >= base.soc
-    else:
-        assert rob.code == 1 and "no plan" in rob.err
+    assert rob.code == 0, rob.err
+    v = ozomapf.validate(inst, ozomapf.read_plan(tmp_path / "k.json", inst).plan, k_robust=1)
+    assert v.ok and v.soc == checked_optimum(str(instance), "standard", k_robust=1)
 
 
 def test_cli_solve_option_errors() -> None:
@@ -108,8 +113,8 @@ def test_the_python_api_takes_the_solver_options(semantics: str) -> None:
         ozomapf.validate(inst, ms.plan, semantics=semantics).makespan
         <= ozomapf.validate(inst, opt.plan, semantics=semantics).makespan
     )
-    assert ozomapf.validate(inst, robust.plan, semantics=semantics, k_robust=1).ok
-    assert robust.cost is not None and robust.cost >= best
+    assert ozomapf.validate(inst, robust.plan, semantics=semantics, k_robust=1).soc == robust.cost
+    assert robust.cost == checked_optimum(str(DATA / "5x3_3a_ordering.ozomap"), semantics, k_robust=1)
 
 
 def test_solver_calls_reuse_one_worker_thread_unless_it_is_busy() -> None:

@@ -26,10 +26,10 @@ def test_variants_match_brute_force(name: str, semantics: str) -> None:
     best = _core.optimal_cost_brute_force(inst, semantics, 2_000_000)
     assert isinstance(best, int)
     for heuristic, targets in [("cg", True), ("wdg", True), ("zero", False)]:
-        r = _core.solve(inst, semantics, 30.0, 0, heuristic=heuristic, targets=targets)
+        r = _core.solve(inst, semantics, None, 0, heuristic=heuristic, targets=targets)
         assert r.solved and r.cost == best and r.lower_bound == best, (heuristic, targets)
         assert r.plan is not None and ozomapf.validate(inst, r.plan, semantics=semantics).soc == best
-    sub = _core.solve(inst, semantics, 30.0, 0, suboptimality=1.5)
+    sub = _core.solve(inst, semantics, None, 0, suboptimality=1.5)
     assert sub.solved and sub.plan is not None and sub.cost is not None
     assert sub.lower_bound <= best <= sub.cost <= 1.5 * sub.lower_bound
     assert ozomapf.validate(inst, sub.plan, semantics=semantics).ok
@@ -38,14 +38,14 @@ def test_variants_match_brute_force(name: str, semantics: str) -> None:
 @pytest.mark.parametrize("semantics", ["standard", "m2u"])
 def test_makespan_and_k_robust(semantics: str) -> None:
     inst = ozomapf.load_instance(DATA / "10x2_6a_snake.ozomap")
-    soc = _core.solve(inst, semantics, 30.0)
-    ms = _core.solve(inst, semantics, 30.0, objective="makespan")
+    soc = _core.solve(inst, semantics, None)
+    ms = _core.solve(inst, semantics, None, objective="makespan")
     assert soc.plan is not None and ms.plan is not None and ms.cost is not None
     v_soc = ozomapf.validate(inst, soc.plan, semantics=semantics)
     v_ms = ozomapf.validate(inst, ms.plan, semantics=semantics)
     assert v_ms.ok and v_ms.makespan == ms.cost <= v_soc.makespan
     assert ms.plan.objective == "makespan"
-    robust = _core.solve(inst, semantics, 30.0, k_robust=1)
+    robust = _core.solve(inst, semantics, None, k_robust=1)
     assert robust.plan is not None and robust.cost is not None and soc.cost is not None
     assert ozomapf.validate(inst, robust.plan, semantics=semantics, k_robust=1).soc == robust.cost
     assert robust.cost == checked_optimum(str(DATA / "10x2_6a_snake.ozomap"), semantics, k_robust=1)
@@ -100,10 +100,10 @@ def test_the_python_api_takes_the_solver_options(semantics: str) -> None:
     inst = ozomapf.load_instance(DATA / "5x3_3a_ordering.ozomap")
     best = _core.optimal_cost_brute_force(inst, semantics, 2_000_000)
     assert isinstance(best, int)
-    opt = ozomapf.solve(inst, semantics, 30.0)
-    sub = ozomapf.solve(inst, semantics, 30.0, suboptimality=2.0)
-    ms = ozomapf.solve(inst, semantics, 30.0, objective="makespan")
-    robust = ozomapf.solve(inst, semantics, 30.0, k_robust=1)
+    opt = ozomapf.solve(inst, semantics, None)
+    sub = ozomapf.solve(inst, semantics, None, suboptimality=2.0)
+    ms = ozomapf.solve(inst, semantics, None, objective="makespan")
+    robust = ozomapf.solve(inst, semantics, None, k_robust=1)
     for r in (opt, sub, ms, robust):
         assert r.plan is not None
         assert ozomapf.validate(inst, r.plan, semantics=semantics).ok

@@ -139,6 +139,11 @@ pub struct CbsConfig {
     /// (a [`crate::NoPlanReason::TimeLimit`] with the lower bound proven). `None`: no budget.
     /// The default, 1400 MiB of estimate, kept every benchmark process under 1.6 GB of peak RSS.
     pub memory_limit_mib: Option<u64>,
+    /// A budget of constraint-tree node expansions: once that many are expanded, the search stops
+    /// as at the time limit (a [`crate::NoPlanReason::TimeLimit`] with the lower bound proven).
+    /// Unlike the wall clock it stops at the same point on every machine and under any load, which
+    /// is what the tests of an unfinished search use. `None` (the default): no budget.
+    pub node_limit: Option<u64>,
 }
 
 /// The objective CBS minimises.
@@ -183,6 +188,7 @@ impl Default for CbsConfig {
             objective: Objective::Soc,
             k_robust: 0,
             memory_limit_mib: Some(1400),
+            node_limit: None,
         }
     }
 }
@@ -391,7 +397,7 @@ pub(crate) fn search_motion(
         "every start state stands on its agent's start vertex"
     );
     let k = instance.agents.len();
-    let mut cbs = Cbs::new(&sh, (0..k).collect(), vec![Vec::new(); k], config, None);
+    let mut cbs = Cbs::new(&sh, (0..k).collect(), vec![Vec::new(); k], config, config.node_limit);
     cbs.stats.lower_bound = sic;
     let ended = cbs.run();
     let mut stats = cbs.stats();

@@ -1,16 +1,26 @@
 //! CBS against the brute-force reference on random small instances, per semantics: equal optimal
-//! costs, agreement on infeasibility, and every plan valid under the core validator.
+//! costs, agreement on infeasibility, and every plan valid under the core validator. Searches that
+//! may not finish are cut by a node budget (a count of expansions), never by the wall clock: every
+//! outcome is the same on any machine, under any load.
 
 mod common;
 
 use common::{check_solved, random_instance, Rng};
 use ozomapf_core::Semantics;
 use ozomapf_solve::brute_force::{optimal_cost, BruteForce};
-use ozomapf_solve::{solve, NoPlanReason, SolveOptions, SolveOutcome};
-use std::time::Duration;
+use ozomapf_solve::{solve, solve_with, CbsConfig, NoPlanReason, SolveOptions, SolveOutcome};
 
 const INSTANCES: usize = 220;
 const MAX_STATES: usize = 60_000;
+/// Constraint-tree expansions CBS gets on an instance the brute force proved infeasible.
+const INFEASIBLE_BUDGET: u64 = 300;
+/// A budget no test instance here needs (they take at most some hundreds of expansions): it
+/// turns a search that would not end into a failure instead of a hang.
+const SAFETY_BUDGET: u64 = 100_000;
+/// Expansions for corridor_reasoning_with_three_agents_is_sound.
+const CORRIDOR3_BUDGET: u64 = 1_000;
+/// Expansions for heuristics_agree (the instances but one take at most some 1,700).
+const HEURISTIC_BUDGET: u64 = 2_000;
 
 fn cross_check(semantics: Semantics, seed: u64) {
     let mut rng = Rng::new(seed);
@@ -26,21 +36,29 @@ fn cross_check(semantics: Semantics, seed: u64) {
                 continue;
             }
             BruteForce::Optimal(c) => {
-                let opts = SolveOptions { semantics, time_limit: Some(Duration::from_secs(30)), seed: 0 };
-                let out = solve(&inst, &opts);
+                let opts = SolveOptions { semantics, time_limit: None, seed: 0 };
+                let out =
+                    solve_with(&inst, &opts, &CbsConfig { node_limit: Some(SAFETY_BUDGET), ..CbsConfig::default() });
                 let (cost, _) = check_solved(&inst, semantics, &out);
                 assert_eq!(cost, c, "CBS cost {cost} != brute force {c} on {inst:?} under {semantics}");
                 solved += 1;
             }
             BruteForce::Infeasible => {
-                // CBS cannot prove infeasibility in general: give it a short limit.
-                let opts = SolveOptions { semantics, time_limit: Some(Duration::from_millis(30)), seed: 0 };
-                match solve(&inst, &opts) {
+                // Both outcomes are right: CBS proves infeasibility where an agent cannot reach its
+                // goal or the tree runs out of branches, but in general its tree is infinite, so it
+                // gets a budget of expansions. Which one it is the brute force's verdict decides
+                // nothing more: it says no plan exists, and CBS must not find one.
+                let opts = SolveOptions { semantics, time_limit: None, seed: 0 };
+                let config = CbsConfig { node_limit: Some(INFEASIBLE_BUDGET), ..CbsConfig::default() };
+                match solve_with(&inst, &opts, &config) {
                     SolveOutcome::Solved { plan, .. } => {
                         panic!("CBS found {plan:?} for an infeasible instance {inst:?} under {semantics}")
                     }
                     SolveOutcome::NoPlan { reason: NoPlanReason::Infeasible { .. }, .. } => infeasible_bfs += 1,
-                    SolveOutcome::NoPlan { reason: NoPlanReason::TimeLimit { .. }, .. } => infeasible_search += 1,
+                    SolveOutcome::NoPlan { reason: NoPlanReason::TimeLimit { .. }, stats } => {
+                        assert_eq!(stats.expanded, INFEASIBLE_BUDGET, "stopped before its budget: {inst:?}");
+                        infeasible_search += 1
+                    }
                 }
             }
         }
@@ -64,33 +82,35 @@ fn cbs_matches_brute_force_m2u() {
     cross_check(Semantics::M2u, 2);
 }
 
-/// Every high-level heuristic gives the same optimal costs. A few of these tiny instances are
-/// hard for CBS (agents circulating on a ring under m2u); a heuristic may run into the limit
-/// there, but never returns a worse plan.
+/// Every high-level heuristic gives the same optimal costs, each plan valid. One of these tiny
+/// instances (agents circulating on a ring under m2u) takes CBS some 16k to 32k expansions with any
+/// heuristic; with a budget of HEURISTIC_BUDGET expansions it stops there with a lower bound that
+/// must not exceed the brute force's optimum. The outcome is the same on every machine.
 #[test]
 fn heuristics_agree() {
-    use ozomapf_solve::{solve_with, CbsConfig, Heuristic};
+    use ozomapf_solve::Heuristic;
     let mut rng = Rng::new(5);
-    let (mut checked, mut timeouts) = (0, 0);
+    let (mut checked, mut cut) = (0, 0);
     while checked < 60 {
         let inst = random_instance(&mut rng, 3);
         let semantics = Semantics::ALL[checked % 2];
         let BruteForce::Optimal(c) = optimal_cost(&inst, semantics, MAX_STATES) else { continue };
         for heuristic in [Heuristic::Zero, Heuristic::Cg, Heuristic::Wdg] {
-            let opts = SolveOptions { semantics, time_limit: Some(Duration::from_secs(1)), seed: 0 };
-            let out = solve_with(&inst, &opts, &CbsConfig { heuristic, ..CbsConfig::default() });
-            match &out {
-                SolveOutcome::NoPlan { reason: NoPlanReason::TimeLimit { lower_bound }, .. } => {
-                    assert!(*lower_bound <= c, "{heuristic:?}: lower bound {lower_bound} > optimum {c}");
-                    timeouts += 1;
+            let opts = SolveOptions { semantics, time_limit: None, seed: 0 };
+            let config = CbsConfig { heuristic, node_limit: Some(HEURISTIC_BUDGET), ..CbsConfig::default() };
+            match solve_with(&inst, &opts, &config) {
+                SolveOutcome::NoPlan { reason: NoPlanReason::TimeLimit { lower_bound }, stats } => {
+                    assert!(lower_bound <= c, "{heuristic:?}: lower bound {lower_bound} > optimum {c}");
+                    assert_eq!(stats.expanded, HEURISTIC_BUDGET, "{heuristic:?} stopped early on {inst:?}");
+                    cut += 1;
                 }
-                _ => assert_eq!(check_solved(&inst, semantics, &out).0, c, "{heuristic:?} {semantics} {inst:?}"),
+                out => assert_eq!(check_solved(&inst, semantics, &out).0, c, "{heuristic:?} {semantics} {inst:?}"),
             }
         }
         checked += 1;
     }
-    // Speed is not the point here (a loaded machine may be slow): at most a quarter time out.
-    assert!(timeouts * 4 <= 3 * 60, "{timeouts} time-outs");
+    // The ring instance, with each of the three heuristics; every other instance solves.
+    assert!(cut <= 3, "{cut} searches ran out of their budget");
 }
 
 /// Small known cases, by hand.
@@ -182,7 +202,6 @@ fn open_instance(rng: &mut Rng, w: u32, h: u32, k: usize) -> ozomapf_core::Insta
 /// it finds the brute-force optimum, in both semantics.
 #[test]
 fn rectangle_reasoning_fires_and_stays_optimal() {
-    use ozomapf_solve::{solve_with, CbsConfig};
     for semantics in Semantics::ALL {
         let mut rng = Rng::new(11);
         let (mut checked, mut splits) = (0, 0);
@@ -191,7 +210,7 @@ fn rectangle_reasoning_fires_and_stays_optimal() {
             let k = rng.range(2, 4) as usize;
             let inst = open_instance(&mut rng, w, h, k);
             let BruteForce::Optimal(c) = optimal_cost(&inst, semantics, MAX_STATES) else { continue };
-            let opts = SolveOptions { semantics, time_limit: Some(Duration::from_secs(30)), seed: 0 };
+            let opts = SolveOptions { semantics, time_limit: None, seed: 0 };
             let out = solve_with(&inst, &opts, &CbsConfig::default());
             let (cost, stats) = check_solved(&inst, semantics, &out);
             assert_eq!(cost, c, "CBS with rectangles: {cost} != brute force {c} on {inst:?} under {semantics}");
@@ -212,7 +231,6 @@ fn rectangle_reasoning_fires_and_stays_optimal() {
 #[test]
 fn rectangle_known_case() {
     use ozomapf_core::{Agent, Cell, Grid, Instance};
-    use ozomapf_solve::{solve_with, CbsConfig};
     let agent = |i: usize, s: (i32, i32), g: (i32, i32)| Agent {
         name: Instance::default_agent_name(i),
         start: Cell::new(s.0, s.1),
@@ -269,39 +287,29 @@ fn corridor_instance(rng: &mut Rng, w: u32, k: usize) -> ozomapf_core::Instance 
 /// semantics.
 #[test]
 fn corridor_reasoning_fires_and_stays_optimal() {
-    use ozomapf_solve::{solve_with, CbsConfig};
     for semantics in Semantics::ALL {
         let mut rng = Rng::new(13);
-        let (mut checked, mut splits, mut timeouts) = (0, 0, 0);
+        let (mut checked, mut splits) = (0, 0);
         while checked < 30 {
             // Two agents: with a third one in the tiny end rooms, some instances take CBS (with
             // corridor reasoning or without) longer than this test should.
             let w = rng.range(4, 8) as u32;
             let inst = corridor_instance(&mut rng, w, 2);
             let BruteForce::Optimal(c) = optimal_cost(&inst, semantics, MAX_STATES) else { continue };
-            let opts = SolveOptions { semantics, time_limit: Some(Duration::from_secs(10)), seed: 0 };
-            let plain = CbsConfig { corridors: false, rectangles: false, ..CbsConfig::default() };
-            for config in [CbsConfig::default(), plain] {
-                match solve_with(&inst, &opts, &config) {
-                    SolveOutcome::NoPlan { reason: NoPlanReason::TimeLimit { lower_bound }, stats } => {
-                        assert!(lower_bound <= c, "lower bound {lower_bound} > optimum {c} on {inst:?}");
-                        eprintln!("{semantics} corridors={} timed out: {stats:?} (optimum {c})", config.corridors);
-                        splits += stats.corridor_splits;
-                        timeouts += 1;
-                    }
-                    out => {
-                        let (cost, stats) = check_solved(&inst, semantics, &out);
-                        assert_eq!(cost, c, "CBS {config:?}: {cost} != brute force {c} on {inst:?} under {semantics}");
-                        splits += stats.corridor_splits;
-                        assert!(config.corridors || stats.corridor_splits == 0);
-                    }
-                }
+            let opts = SolveOptions { semantics, time_limit: None, seed: 0 };
+            let full = CbsConfig { node_limit: Some(SAFETY_BUDGET), ..CbsConfig::default() };
+            let plain = CbsConfig { corridors: false, rectangles: false, ..full };
+            for config in [full, plain] {
+                let out = solve_with(&inst, &opts, &config);
+                let (cost, stats) = check_solved(&inst, semantics, &out);
+                assert_eq!(cost, c, "CBS {config:?}: {cost} != brute force {c} on {inst:?} under {semantics}");
+                splits += stats.corridor_splits;
+                assert!(config.corridors || stats.corridor_splits == 0);
             }
             checked += 1;
         }
-        eprintln!("{semantics}: {splits} corridor splits over {checked} instances, {timeouts} time-outs");
+        eprintln!("{semantics}: {splits} corridor splits over {checked} instances");
         assert!(splits > 0, "corridor reasoning never fired under {semantics}");
-        assert_eq!(timeouts, 0, "{timeouts} time-outs");
     }
 }
 
@@ -309,7 +317,6 @@ fn corridor_reasoning_fires_and_stays_optimal() {
 /// finds is optimal and its lower bound never exceeds the optimum.
 #[test]
 fn corridor_reasoning_with_three_agents_is_sound() {
-    use ozomapf_solve::{solve_with, CbsConfig};
     for semantics in Semantics::ALL {
         let mut rng = Rng::new(17);
         let (mut checked, mut solved, mut splits) = (0, 0, 0);
@@ -317,10 +324,12 @@ fn corridor_reasoning_with_three_agents_is_sound() {
             let w = rng.range(4, 7) as u32;
             let inst = corridor_instance(&mut rng, w, 3);
             let BruteForce::Optimal(c) = optimal_cost(&inst, semantics, MAX_STATES) else { continue };
-            let opts = SolveOptions { semantics, time_limit: Some(Duration::from_millis(300)), seed: 0 };
-            match solve_with(&inst, &opts, &CbsConfig::default()) {
+            let opts = SolveOptions { semantics, time_limit: None, seed: 0 };
+            let config = CbsConfig { node_limit: Some(CORRIDOR3_BUDGET), ..CbsConfig::default() };
+            match solve_with(&inst, &opts, &config) {
                 SolveOutcome::NoPlan { reason: NoPlanReason::TimeLimit { lower_bound }, stats } => {
                     assert!(lower_bound <= c, "lower bound {lower_bound} > optimum {c} on {inst:?} under {semantics}");
+                    assert_eq!(stats.expanded, CORRIDOR3_BUDGET, "stopped before its budget on {inst:?}");
                     splits += stats.corridor_splits;
                 }
                 out => {
@@ -333,8 +342,8 @@ fn corridor_reasoning_with_three_agents_is_sound() {
             checked += 1;
         }
         eprintln!("{semantics}: {solved} of {checked} solved, {splits} corridor splits");
-        // How many finish in 0.3 s depends on the machine (about 10 of 16 in a release build);
-        // the easy ones take milliseconds.
-        assert!(solved > 0 && splits > 0, "{solved} solved, {splits} corridor splits");
+        // The easy instances take at most a dozen expansions, the hard ones thousands (some more than
+        // 20k): with the budget, 9 of 16 solve in each semantics, on every machine.
+        assert!(solved >= 8 && splits > 0, "{solved} solved, {splits} corridor splits");
     }
 }

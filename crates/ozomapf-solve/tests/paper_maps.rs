@@ -1,5 +1,7 @@
-//! The paper's four experiment maps solve optimally in both semantics, quickly; the plans pass
-//! the validator, and where the joint state space is small enough the brute force agrees.
+//! The paper's four experiment maps solve optimally in both semantics; the plans pass the
+//! validator, and their costs are the optima that independent oracles prove in
+//! tests/optimal_costs.py (the brute force, pymapf's CBS, a SAT encoding; tests/test_oracles.py
+//! checks each there). Where the joint state space is small enough the brute force agrees here too.
 
 mod common;
 
@@ -7,7 +9,18 @@ use common::{check_solved, read_ozomap};
 use ozomapf_core::Semantics;
 use ozomapf_solve::brute_force::{optimal_cost, BruteForce};
 use ozomapf_solve::{solve, SolveOptions};
-use std::time::{Duration, Instant};
+
+/// tests/optimal_costs.py, the one table of proven optima.
+const OPTIMA: &str = include_str!("../../../tests/optimal_costs.py");
+
+/// The proven optimum of `name` (an .ozomap's stem) under `semantics`, from its table line
+/// `Optimum("NAME.ozomap", "SEMANTICS", COST, (ORACLES...)),`.
+fn proven_optimum(name: &str, semantics: Semantics) -> u64 {
+    let key = format!("Optimum(\"{name}.ozomap\", \"{semantics}\", ");
+    let line =
+        OPTIMA.lines().find_map(|l| l.trim().strip_prefix(&key)).unwrap_or_else(|| panic!("no {key} in the table"));
+    line.split(',').next().and_then(|c| c.trim().parse().ok()).unwrap_or_else(|| panic!("unreadable: {line}"))
+}
 
 const MAPS: [(&str, &str); 4] = [
     ("10x2_6a_snake", include_str!("data/10x2_6a_snake.ozomap")),
@@ -19,18 +32,14 @@ const MAPS: [(&str, &str); 4] = [
 fn solve_map(name: &str, semantics: Semantics) -> u64 {
     let text = MAPS.iter().find(|(n, _)| *n == name).map(|(_, t)| *t).expect("map");
     let inst = read_ozomap(name, text);
-    let opts = SolveOptions { semantics, time_limit: Some(Duration::from_secs(10)), seed: 0 };
-    let started = Instant::now();
+    // No time limit: how long a solve takes is the benchmarks' business, not this test's.
+    let opts = SolveOptions { semantics, time_limit: None, seed: 0 };
     let out = solve(&inst, &opts);
-    let elapsed = started.elapsed();
     let (cost, stats) = check_solved(&inst, semantics, &out);
-    eprintln!("{name} {semantics}: cost {cost}, {:.3} s, {} HL nodes expanded", elapsed.as_secs_f64(), stats.expanded);
-    // The m2u swap map is the hard one (some 25k constraint-tree nodes); the others take
-    // milliseconds. A debug build is some ten times slower than a release one.
-    let limit = if cfg!(debug_assertions) { 60 } else { 5 };
-    assert!(elapsed < Duration::from_secs(limit), "{name} {semantics} took {elapsed:?}");
+    eprintln!("{name} {semantics}: cost {cost}, {} HL nodes expanded", stats.expanded);
+    assert_eq!(cost, proven_optimum(name, semantics), "{name} {semantics}");
     if inst.agents.len() > 4 {
-        return cost; // six agents: too many joint states for the brute force; the validator checked the plan
+        return cost; // six agents: too many joint states for the brute force
     }
     match optimal_cost(&inst, semantics, 400_000) {
         BruteForce::Optimal(c) => assert_eq!(c, cost, "{name} {semantics}: brute force {c}, CBS {cost}"),

@@ -12,15 +12,26 @@ use common::{random_instance, Rng};
 use ozomapf_core::rotation::{validate_rotations, validate_rotations_from};
 use ozomapf_core::{Dir, Instance, Semantics};
 use ozomapf_solve::rotation::brute_force::{optimal_cost, BruteForce};
-use ozomapf_solve::rotation::{solve_rotations, StartHeadings};
-use ozomapf_solve::{NoPlanReason, SolveOptions, SolveOutcome};
-use std::time::{Duration, Instant};
+use ozomapf_solve::rotation::{solve_rotations_with, StartHeadings};
+use ozomapf_solve::{CbsConfig, NoPlanReason, SolveOptions, SolveOutcome};
+use std::time::Instant;
 
 /// Instances with a plan to compare, per semantics (infeasible ones come on top).
 const SOLVED: usize = 220;
 /// Of them, at least this many per start-heading rule (free, all, per agent).
 const PER_RULE: usize = 50;
 const MAX_STATES: usize = 150_000;
+/// Constraint-tree expansions per search: searches are cut by count, never by the wall clock, so
+/// every outcome is the same on every machine.
+const BUDGET: u64 = 5_000;
+/// Expansions on an instance the brute force proved infeasible.
+const INFEASIBLE_BUDGET: u64 = 300;
+
+/// Rotation-aware CBS with no time limit and a budget of `budget` expansions.
+fn solve_budgeted(inst: &Instance, semantics: Semantics, start: &StartHeadings, budget: u64) -> SolveOutcome {
+    let opts = SolveOptions { semantics, time_limit: None, seed: 0 };
+    solve_rotations_with(inst, &opts, start, &CbsConfig { node_limit: Some(budget), ..CbsConfig::default() })
+}
 
 /// A random start-heading rule, and its index (0 free, 1 all, 2 per agent).
 fn random_headings(rng: &mut Rng, inst: &Instance) -> (usize, StartHeadings) {
@@ -59,12 +70,12 @@ fn cross_check(semantics: Semantics, seed: u64) {
                 continue;
             }
             BruteForce::Optimal(c) => {
-                let opts = SolveOptions { semantics, time_limit: Some(Duration::from_secs(5)), seed: 0 };
-                let (plan, cost) = match solve_rotations(&inst, &opts, &start) {
+                let (plan, cost) = match solve_budgeted(&inst, semantics, &start, BUDGET) {
                     SolveOutcome::Solved { plan, cost, .. } => (plan, cost),
-                    SolveOutcome::NoPlan { reason: NoPlanReason::TimeLimit { lower_bound }, .. } => {
+                    SolveOutcome::NoPlan { reason: NoPlanReason::TimeLimit { lower_bound }, stats } => {
                         // Plain CBS is exponential on tight puzzles; its bound must still hold.
                         assert!(lower_bound <= c, "lower bound {lower_bound} above the optimum {c} on {inst:?}");
+                        assert_eq!(stats.expanded, BUDGET, "stopped before its budget on {inst:?}");
                         timed_out += 1;
                         continue;
                     }
@@ -83,8 +94,9 @@ fn cross_check(semantics: Semantics, seed: u64) {
                 per_rule[rule] += 1;
             }
             BruteForce::Infeasible => {
-                let opts = SolveOptions { semantics, time_limit: Some(Duration::from_millis(30)), seed: 0 };
-                match solve_rotations(&inst, &opts, &start) {
+                // Both outcomes are right: CBS proves infeasibility when the tree runs out of
+                // branches, else it spends its budget; it must never find a plan.
+                match solve_budgeted(&inst, semantics, &start, INFEASIBLE_BUDGET) {
                     SolveOutcome::Solved { plan, .. } => {
                         panic!("CBS found {plan:?} for an infeasible instance {inst:?} under {semantics}")
                     }
@@ -98,12 +110,12 @@ fn cross_check(semantics: Semantics, seed: u64) {
     }
     eprintln!(
         "{semantics}: {solved} solved with the brute-force cost (free / all / per agent: {per_rule:?}), {infeasible} \
-         infeasible, {timed_out} feasible but timed out (5 s), {too_large} skipped as too large for brute force; brute \
+         infeasible, {timed_out} feasible but over the budget ({BUDGET} expansions), {too_large} skipped as too large for brute force; brute \
          force took {bf_s:.1} s"
     );
     // CBS is exponential on tight puzzles (a feasible instance of 3 agents in a few tiles may
-    // need very many splits); a few of these may run out of time, each with a sound bound.
-    assert!(timed_out <= 3, "{timed_out} feasible instances timed out");
+    // need very many splits); a few of these may spend the budget, each with a sound bound.
+    assert!(timed_out <= 3, "{timed_out} feasible instances over the budget");
     assert!(infeasible > 0, "no infeasible instance was generated");
 }
 
@@ -119,8 +131,7 @@ fn rotation_cbs_matches_brute_force_m2u() {
 
 /// The cost of `inst` under `start`, `None` when it has no plan.
 fn solved_cost(inst: &Instance, semantics: Semantics, start: &StartHeadings) -> Option<u64> {
-    let opts = SolveOptions { semantics, time_limit: Some(Duration::from_secs(5)), seed: 0 };
-    match solve_rotations(inst, &opts, start) {
+    match solve_budgeted(inst, semantics, start, BUDGET) {
         SolveOutcome::Solved { plan, cost, .. } => {
             let fixed = fixed_starts(start, inst.agents.len());
             let costs = validate_rotations_from(inst, &plan, semantics, fixed.as_deref())

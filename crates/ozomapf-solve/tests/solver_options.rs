@@ -8,17 +8,25 @@ use common::{random_instance, Rng};
 use ozomapf_core::{validate_with, Instance, Semantics, ValidateOptions};
 use ozomapf_solve::brute_force::{optimal_cost, optimal_makespan, BruteForce};
 use ozomapf_solve::{solve_with, CbsConfig, Objective, SolveOptions, SolveOutcome};
-use std::time::Duration;
 
 const MAX_STATES: usize = 60_000;
 
-/// A few of these tiny instances are hard for CBS (agents circulating on a ring): a search may
-/// run into this limit there (counted, and its lower bound checked), never return a worse plan.
+/// No time limit: a search stops at its node budget (the same point on every machine).
 fn opts(semantics: Semantics) -> SolveOptions {
-    SolveOptions { semantics, time_limit: Some(Duration::from_secs(1)), seed: 0 }
+    SolveOptions { semantics, time_limit: None, seed: 0 }
 }
 
-/// The lower bound of a search that ran into the time limit.
+/// Constraint-tree expansions per search. A few of these tiny instances are hard for CBS (agents
+/// circulating on a ring): a search may spend its budget there (counted, and its lower bound
+/// checked), never return a worse plan.
+const BUDGET: u64 = 2_000;
+
+/// The default configuration with the node budget.
+fn budgeted() -> CbsConfig {
+    CbsConfig { node_limit: Some(BUDGET), ..CbsConfig::default() }
+}
+
+/// The lower bound of a search that ran into its budget (or its memory limit).
 fn timed_out(out: &SolveOutcome) -> Option<u64> {
     match out {
         SolveOutcome::NoPlan { reason: ozomapf_solve::NoPlanReason::TimeLimit { lower_bound }, .. } => {
@@ -56,7 +64,7 @@ fn feasible(seed: u64, n: usize, max_agents: usize) -> Vec<(Instance, [u64; 2])>
 fn target_reasoning_off_gives_the_same_costs() {
     for (inst, opt) in feasible(11, 60, 4) {
         for (si, s) in Semantics::ALL.into_iter().enumerate() {
-            let config = CbsConfig { targets: false, ..CbsConfig::default() };
+            let config = CbsConfig { targets: false, ..budgeted() };
             let out = solve_with(&inst, &opts(s), &config);
             if let Some(lb) = timed_out(&out) {
                 assert!(lb <= opt[si]);
@@ -76,7 +84,7 @@ fn makespan_is_optimal() {
         let inst = random_instance(&mut rng, 4);
         let s = Semantics::ALL[checked_n % 2];
         let BruteForce::Optimal(m) = optimal_makespan(&inst, s, MAX_STATES) else { continue };
-        let config = CbsConfig { objective: Objective::Makespan, ..CbsConfig::default() };
+        let config = CbsConfig { objective: Objective::Makespan, ..budgeted() };
         let out = solve_with(&inst, &opts(s), &config);
         checked_n += 1;
         if let Some(lb) = timed_out(&out) {
@@ -98,7 +106,7 @@ fn bounded_suboptimal_stays_within_its_bound() {
     for w in [1.2, 2.0] {
         for (inst, opt) in feasible(13, 25, 4) {
             for (si, s) in Semantics::ALL.into_iter().enumerate() {
-                let config = CbsConfig { suboptimality: w, ..CbsConfig::default() };
+                let config = CbsConfig { suboptimality: w, ..budgeted() };
                 let out = solve_with(&inst, &opts(s), &config);
                 if let Some(lb) = timed_out(&out) {
                     assert!(lb <= opt[si]);
@@ -127,12 +135,11 @@ fn k_robust_plans_are_valid_and_monotone() {
         let BruteForce::Optimal(opt) = optimal_cost(&inst, s, MAX_STATES) else { continue };
         let mut last = 0;
         for k in 0..=2 {
-            let config = CbsConfig { k_robust: k, ..CbsConfig::default() };
-            let o = SolveOptions { time_limit: Some(Duration::from_secs(2)), ..opts(s) };
-            let out = solve_with(&inst, &o, &config);
+            let config = CbsConfig { k_robust: k, ..budgeted() };
+            let out = solve_with(&inst, &opts(s), &config);
             if let SolveOutcome::NoPlan { .. } = out {
                 assert!(k > 0, "k=0 must solve a feasible instance");
-                break; // may be infeasible for this K (CBS then runs into the limit)
+                break; // may be infeasible for this K (CBS then spends its budget)
             }
             let (soc, _, cost, lb) = checked(&inst, s, k, &out);
             assert_eq!((soc, lb), (cost, cost));
@@ -162,9 +169,10 @@ fn memory_budget_stops_the_search() {
         (0..40).map(|i| Agent { name: Instance::default_agent_name(i), start: cells[i], goal: goals[i] }).collect();
     let inst = Instance { title: "crowded".into(), grid, agents };
     let sic = inst.sum_of_individual_costs().expect("reachable");
-    let config = CbsConfig { memory_limit_mib: Some(1), ..CbsConfig::default() };
-    let started = std::time::Instant::now();
+    let config = CbsConfig { memory_limit_mib: Some(1), ..budgeted() };
     let out = solve_with(&inst, &opts(Semantics::Standard), &config);
     let lb = timed_out(&out).expect("stopped by the budget");
-    assert!(lb >= sic && started.elapsed() < Duration::from_millis(900), "{lb} {:?}", started.elapsed());
+    let SolveOutcome::NoPlan { stats, .. } = &out else { unreachable!() };
+    // The memory budget, not the node budget, stopped it.
+    assert!(lb >= sic && stats.expanded < BUDGET, "{lb} {stats:?}");
 }

@@ -180,6 +180,8 @@ struct Eecbs<'a> {
     /// Estimated bytes held by the tree, and the budget for them.
     bytes: u64,
     byte_limit: Option<u64>,
+    /// [`CbsConfig::node_limit`].
+    node_limit: Option<u64>,
     stats: SolveStats,
 }
 
@@ -237,6 +239,7 @@ pub fn solve(instance: &Instance, opts: &SolveOptions, config: &CbsConfig) -> So
         errors: 0,
         bytes: 0,
         byte_limit: config.memory_limit_mib.map(|m| m << 20),
+        node_limit: config.node_limit,
         stats: SolveStats { lower_bound: sic, ..SolveStats::default() },
     };
     let ended = ee.run();
@@ -405,7 +408,10 @@ impl Eecbs<'_> {
         let mut last_agent = 0;
         while let Some((entry, _, lb_min)) = self.lists.select() {
             self.stats.lower_bound = self.stats.lower_bound.max(lb_min);
-            if self.timed_out() || self.byte_limit.is_some_and(|l| self.bytes >= l) {
+            if self.timed_out()
+                || self.byte_limit.is_some_and(|l| self.bytes >= l)
+                || self.node_limit.is_some_and(|l| self.stats.expanded >= l)
+            {
                 return Ended::TimeLimit;
             }
             let id = entry.id;

@@ -298,12 +298,17 @@ mod tests {
     use ozomapf_solve::rotation::{solve_rotations, StartHeadings};
     use ozomapf_solve::{SolveOptions, SolveOutcome};
 
+    /// The rotation-aware solver's plan (no time limit: these maps take milliseconds), after the
+    /// heading-aware validator accepted it with the cost the solver states.
     fn rotation_plan(name: &str) -> (Instance, Plan) {
         let instance = builtin(name).expect("builtin");
-        let opts = SolveOptions { time_limit: Some(std::time::Duration::from_secs(30)), ..SolveOptions::default() };
-        let SolveOutcome::Solved { plan, .. } = solve_rotations(&instance, &opts, &StartHeadings::Free) else {
+        let opts = SolveOptions { time_limit: None, ..SolveOptions::default() };
+        let SolveOutcome::Solved { plan, cost, .. } = solve_rotations(&instance, &opts, &StartHeadings::Free) else {
             panic!("no plan for {name}")
         };
+        let costs = ozomapf_core::rotation::validate_rotations(&instance, &plan, opts.semantics)
+            .unwrap_or_else(|v| panic!("{name}: {v}"));
+        assert_eq!(costs.sum_of_costs, cost, "{name}");
         (instance, plan)
     }
 

@@ -2,15 +2,88 @@
 //! points near the agents' paths, the colour and owner of `ShowWorld::drawn_at` are those of the
 //! topmost item of the sampled frame covering the point (agents in order, pieces, bars and codes
 //! by their `order`), else the map.
+//!
+//! Which shapes cover the point is decided here on its own, not with the shape tests
+//! `ShowWorld::drawn_at` uses (ozomapf_sim::shapes): strokes of lines and bars as convex
+//! polygons (their four corners, a point inside when it is on the inner side of every edge),
+//! arcs as annular sectors by half-planes (no angles), discs by squared distance.
 
 mod common;
 
 use common::*;
 use ozomapf_core::Semantics;
 use ozomapf_show::sample::Piece;
-use ozomapf_show::{sample, Show};
-use ozomapf_sim::shapes::{in_bar, in_disc, stroke_s};
+use ozomapf_show::{sample, Primitive, Show};
 use ozomapf_sim::{ShowWorld, World};
+
+type P = [f64; 2];
+
+fn cross(o: P, a: P, b: P) -> f64 {
+    (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+}
+
+/// Inside (or on) the convex polygon `corners`, given in order (either way round).
+fn in_convex(corners: &[P], p: P) -> bool {
+    let n = corners.len();
+    let sides: Vec<f64> = (0..n).map(|i| cross(corners[i], corners[(i + 1) % n], p)).collect();
+    sides.iter().all(|&s| s >= 0.0) || sides.iter().all(|&s| s <= 0.0)
+}
+
+/// The rectangle centred on `c`, `half_len` along the unit vector `u`, `half_across` across it.
+fn rect(c: P, u: P, half_len: f64, half_across: f64) -> [P; 4] {
+    let n = [-u[1], u[0]];
+    let at = |a: f64, b: f64| [c[0] + a * u[0] + b * n[0], c[1] + a * u[1] + b * n[1]];
+    [at(-half_len, -half_across), at(half_len, -half_across), at(half_len, half_across), at(-half_len, half_across)]
+}
+
+/// Inside the stroke (width 2 `half`, butt caps) of a line or an arc.
+fn in_stroke(prim: &Primitive, p: P, half: f64) -> bool {
+    match *prim {
+        Primitive::Line { from, to, .. } => {
+            let len = ((to[0] - from[0]).powi(2) + (to[1] - from[1]).powi(2)).sqrt();
+            if len == 0.0 {
+                return false;
+            }
+            let u = [(to[0] - from[0]) / len, (to[1] - from[1]) / len];
+            let mid = [(from[0] + to[0]) / 2.0, (from[1] + to[1]) / 2.0];
+            in_convex(&rect(mid, u, len / 2.0, half), p)
+        }
+        Primitive::Arc { center, radius_mm, start_deg, sweep_deg, .. } => {
+            let v = [p[0] - center[0], p[1] - center[1]];
+            let r2 = v[0] * v[0] + v[1] * v[1];
+            let (inner, outer) = ((radius_mm - half).max(0.0), radius_mm + half);
+            if sweep_deg == 0.0 || r2 == 0.0 || r2 < inner * inner || r2 > outer * outer {
+                return false;
+            }
+            // The sector from the start direction over the sweep (positive: increasing angle,
+            // clockwise on the y-down screen), by the sides of the two bounding rays.
+            let dir = |deg: f64| [deg.to_radians().cos(), deg.to_radians().sin()];
+            let (a, b) = if sweep_deg > 0.0 {
+                (dir(start_deg), dir(start_deg + sweep_deg))
+            } else {
+                (dir(start_deg + sweep_deg), dir(start_deg))
+            };
+            let o = [0.0, 0.0];
+            let after_a = cross(o, a, v) >= 0.0;
+            let before_b = cross(o, v, b) >= 0.0;
+            if sweep_deg.abs() <= 180.0 {
+                after_a && before_b
+            } else {
+                after_a || before_b
+            }
+        }
+    }
+}
+
+/// Inside a `width x thickness` bar centred on `at`, its long side along `angle_deg`.
+fn in_bar(at: P, angle_deg: f64, width: f64, thickness: f64, p: P) -> bool {
+    let u = [angle_deg.to_radians().cos(), angle_deg.to_radians().sin()];
+    in_convex(&rect(at, u, width / 2.0, thickness / 2.0), p)
+}
+
+fn in_disc(at: P, radius: f64, p: P) -> bool {
+    (p[0] - at[0]).powi(2) + (p[1] - at[1]).powi(2) <= radius * radius
+}
 
 /// The topmost frame item covering `p`: `(agent, order, rgb)`.
 fn from_frame(show: &Show, t_s: f64, p: [f64; 2]) -> Option<(usize, usize, [u8; 3])> {
@@ -18,8 +91,7 @@ fn from_frame(show: &Show, t_s: f64, p: [f64; 2]) -> Option<(usize, usize, [u8; 
     let half = show.display.line_mm / 2.0;
     let mut best = None;
     for (ai, a) in f.agents.iter().enumerate() {
-        let pieces =
-            a.pieces.iter().filter(|x: &&Piece| stroke_s(&x.primitive, p, half).is_some()).map(|x| (x.order, x.rgb));
+        let pieces = a.pieces.iter().filter(|x: &&Piece| in_stroke(&x.primitive, p, half)).map(|x| (x.order, x.rgb));
         let bars = a
             .bars
             .iter()

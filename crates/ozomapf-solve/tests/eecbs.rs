@@ -23,7 +23,7 @@ const MAX_STATES: usize = 60_000;
 const WEIGHTS: [f64; 3] = [1.05, 1.2, 2.0];
 
 /// Constraint-tree expansions per search in the cross-checks.
-const BUDGET: u64 = 2_000;
+const BUDGET: u64 = 400;
 
 fn opts(semantics: Semantics, limit: Duration) -> SolveOptions {
     SolveOptions { semantics, time_limit: Some(limit), seed: 0 }

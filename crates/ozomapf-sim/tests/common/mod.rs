@@ -2,17 +2,27 @@
 #![allow(dead_code)]
 
 use ozomapf_core::formats::builtin::builtin;
-use ozomapf_core::{Instance, Semantics};
+use ozomapf_core::{validate, Instance, Plan, Semantics};
 use ozomapf_program::{constant_speed, reflex, Color, Program, SpeedTable};
 use ozomapf_show::{compile, Profile, Show};
 use ozomapf_solve::{solve, SolveOptions, SolveOutcome};
 
 pub const PAPER_MAPS: [&str; 4] = ["snake", "rotation", "swap", "ordering"];
 
+/// The solver's plan for `instance` (no time limit: the paper's maps solve in well under a
+/// second), after the validator accepted it with the cost the solver states.
+pub fn solve_plan(instance: &Instance, semantics: Semantics) -> Plan {
+    let opts = SolveOptions { semantics, time_limit: None, seed: 0 };
+    let SolveOutcome::Solved { plan, cost, .. } = solve(instance, &opts) else {
+        panic!("no plan for {}", instance.title)
+    };
+    let v = validate(instance, &plan, semantics).unwrap_or_else(|e| panic!("{} {semantics}: {e}", instance.title));
+    assert_eq!(v.sum_of_costs, cost, "{} {semantics}", instance.title);
+    plan
+}
+
 pub fn solve_show(instance: &Instance, semantics: Semantics, profile: &Profile) -> Show {
-    let opts = SolveOptions { semantics, time_limit: Some(std::time::Duration::from_secs(30)), seed: 0 };
-    let SolveOutcome::Solved { plan, .. } = solve(instance, &opts) else { panic!("no plan for {}", instance.title) };
-    compile(instance, &plan, profile).expect("show")
+    compile(instance, &solve_plan(instance, semantics), profile).expect("show")
 }
 
 pub fn paper_show(name: &str, semantics: Semantics) -> Show {

@@ -145,6 +145,7 @@ fn solve(
         objective,
         k_robust,
         memory_limit_mib: Some(memory_limit_mib),
+        ..CbsConfig::default()
     };
     let time_limit = time_limit(time_limit_s)?;
     let opts = SolveOptions { semantics: crate::model::semantics(semantics)?, time_limit, seed };

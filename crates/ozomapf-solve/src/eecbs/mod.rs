@@ -183,6 +183,8 @@ struct Eecbs<'a> {
     bytes: u64,
     heur_bytes: u64,
     byte_limit: Option<u64>,
+    /// [`CbsConfig::node_limit`].
+    node_limit: Option<u64>,
     stats: SolveStats,
 }
 
@@ -247,6 +249,7 @@ pub fn solve(instance: &Instance, opts: &SolveOptions, config: &CbsConfig) -> So
         bytes: 0,
         heur_bytes: 0,
         byte_limit: config.memory_limit_mib.map(|m| m << 20),
+        node_limit: config.node_limit,
         stats: SolveStats { lower_bound: sic, ..SolveStats::default() },
     };
     let ended = ee.run();
@@ -431,7 +434,7 @@ impl Eecbs<'_> {
         let mut last_agent = 0;
         while let Some((entry, _, lb_min)) = self.lists.select() {
             self.stats.lower_bound = self.stats.lower_bound.max(lb_min);
-            if self.timed_out() {
+            if self.timed_out() || self.node_limit.is_some_and(|l| self.stats.expanded >= l) {
                 return Ended::TimeLimit;
             }
             if self.over_budget(self.stats.expanded.is_multiple_of(256)) {

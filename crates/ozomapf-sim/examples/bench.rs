@@ -4,8 +4,10 @@
 //! 1. Simulated seconds per wall second on one core, for 1 to 100 robots on parallel straight
 //!    lines of an empty grid (synthetic), with the heap allocations per simulation step (a
 //!    counting allocator: the inner loop should allocate nothing).
-//! 2. The time for 32 runs x 8 plans of the paper's maps (4 maps, both semantics) with the
-//!    default noise on 2 threads (target: under 10 s).
+//! 2. Simulated robot-seconds per CPU-second on the paper's plans (the 7 plans of
+//!    `ozomapf experiment`, 32 runs each, seed 0, default noise, one thread; target: at least
+//!    5,000), with a fingerprint of the results. `PAPER_ONLY=1` runs only this part, `RUNS=n`
+//!    changes the runs per plan.
 
 use ozomapf_core::formats::builtin::builtin;
 use ozomapf_core::{Agent, Cell, Grid, Instance, Plan, Semantics};
@@ -47,6 +49,10 @@ fn parallel_lines(n: usize) -> (Instance, Plan) {
 fn main() {
     let program = reflex(&SpeedTable::default(), Some(Color::Red));
     let noise = NoiseConfig::default_noise();
+    if std::env::var("PAPER_ONLY").is_ok() {
+        paper_plans(&program, &noise);
+        return;
+    }
     println!("1. one core, synthetic parallel lines (default noise)");
     println!(
         "{:>7} {:>9} {:>10} {:>12} {:>16} {:>14}",
@@ -79,8 +85,29 @@ fn main() {
         );
     }
 
-    println!("\n2. 32 runs x 8 plans of the paper's maps, default noise, 2 threads");
-    let mut shows = Vec::new();
+    paper_plans(&program, &noise);
+}
+
+/// The CPU time this process has used (user + system, from /proc/self/stat; 0 elsewhere).
+fn cpu_s() -> f64 {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else { return 0.0 };
+    // Fields after the command name (in parentheses), from the state on: utime and stime are
+    // the 12th and 13th, in clock ticks (100 per second on Linux).
+    let rest = stat.rsplit_once(')').map_or("", |(_, r)| r);
+    let f: Vec<&str> = rest.split_whitespace().collect();
+    let tick = |i: usize| f.get(i).and_then(|x| x.parse::<f64>().ok()).unwrap_or(0.0);
+    (tick(11) + tick(12)) / 100.0
+}
+
+/// 2. The paper's plans as `ozomapf experiment` runs them (its four maps solved under both
+/// semantics, a plan identical under both run once: 7 plans), 32 runs each with seed 0 and the
+/// default noise, on one thread: simulated robot-seconds per CPU-second, and a fingerprint of
+/// every outcome and final pose (the same fingerprint = the same results).
+fn paper_plans(program: &ozomapf_program::Program, noise: &NoiseConfig) {
+    let runs: u64 = std::env::var("RUNS").ok().and_then(|r| r.parse().ok()).unwrap_or(32);
+    println!("\n2. the paper's plans, {runs} runs each, seed 0, default noise, one thread");
+    let mut shows: Vec<(String, ozomapf_show::Show)> = Vec::new();
+    let mut seen: Vec<Vec<ozomapf_core::AgentPath>> = Vec::new();
     for name in ["snake", "rotation", "swap", "ordering"] {
         for semantics in Semantics::ALL {
             let instance = builtin(name).expect("map");
@@ -88,26 +115,38 @@ fn main() {
             else {
                 panic!("no plan")
             };
+            if seen.contains(&plan.paths) {
+                continue;
+            }
+            seen.push(plan.paths.clone());
+            let plan = Plan { semantics: Some(semantics), ..plan };
             shows.push((format!("{name}_{semantics}"), compile(&instance, &plan, &Profile::default()).expect("show")));
         }
     }
-    let t = Instant::now();
-    let mut sim_total = 0.0;
+    let (cpu0, wall0) = (cpu_s(), Instant::now());
+    let mut robot_s = 0.0;
+    let mut fingerprint: u64 = 0xcbf2_9ce4_8422_2325;
     for (name, show) in &shows {
-        let rs = run_many(show, &program, &noise, 2024, 32, 2);
-        sim_total += rs.iter().map(|r| r.sim_time_s).sum::<f64>();
+        let rs = run_many(show, program, noise, 0, runs, 1);
+        robot_s += rs.iter().map(|r| r.sim_time_s * show.agents.len() as f64).sum::<f64>();
+        for r in &rs {
+            let text = format!("{:?}{:?}", r.outcome, r.final_poses);
+            for b in text.bytes() {
+                fingerprint = (fingerprint ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3);
+            }
+        }
         let ok = rs.iter().filter(|r| r.outcome.is_success()).count();
         let count = |c| rs.iter().filter(|r| r.outcome.class() == Some(c)).count();
         println!(
-            "  {name:>18}: success {ok:>2}/32, collision {}, incorrect detection {}, lost line {}",
+            "  {name:>18}: success {ok:>2}/{runs}, collision {}, incorrect detection {}, lost line {}",
             count(ozomapf_sim::FailureClass::Collision),
             count(ozomapf_sim::FailureClass::IncorrectDetection),
             count(ozomapf_sim::FailureClass::LostLine)
         );
     }
-    let wall = t.elapsed().as_secs_f64();
-    println!(
-        "  total {wall:.2} s wall for 256 runs ({sim_total:.0} simulated s, {:.0} sim_s/wall_s)",
-        sim_total / wall
-    );
+    let (cpu, wall) = (cpu_s() - cpu0, wall0.elapsed().as_secs_f64());
+    let cpu = if cpu > 0.0 { cpu } else { wall };
+    println!("  {robot_s:.0} simulated robot-seconds in {cpu:.2} CPU-s ({wall:.2} s wall)");
+    println!("  {:.0} robot-seconds per CPU-second", robot_s / cpu);
+    println!("  results fingerprint {fingerprint:016x}");
 }

@@ -20,7 +20,11 @@ pub struct Pose {
 impl Pose {
     /// A point given in the robot's frame (`forward_mm` ahead, `right_mm` to its right).
     pub fn to_world(&self, forward_mm: f64, right_mm: f64) -> [f64; 2] {
-        let (s, c) = self.theta_rad.sin_cos();
+        self.to_world_sc(self.theta_rad.sin_cos(), forward_mm, right_mm)
+    }
+
+    /// [`Pose::to_world`] with the heading's `(sin, cos)` given (computed once for many points).
+    pub fn to_world_sc(&self, (s, c): (f64, f64), forward_mm: f64, right_mm: f64) -> [f64; 2] {
         [self.x_mm + forward_mm * c - right_mm * s, self.y_mm + forward_mm * s + right_mm * c]
     }
 

@@ -70,8 +70,9 @@ impl SensorLayout {
         let n = self.count();
         let mid = n / 2;
         let mut owner_line = None;
+        let sc = pose.theta_rad.sin_cos();
         for (i, &right) in self.line_right_mm.iter().take(n).enumerate() {
-            let d = world.drawn_at(state, pose.to_world(self.line_forward_mm, right));
+            let d = world.drawn_at(state, pose.to_world_sc(sc, self.line_forward_mm, right));
             if is_line(classify(d.rgb)) {
                 mask |= 1 << i;
             }
@@ -79,7 +80,7 @@ impl SensorLayout {
                 owner_line = d.owner;
             }
         }
-        let d = world.drawn_at(state, pose.to_world(self.color_forward_mm, self.color_right_mm));
+        let d = world.drawn_at(state, pose.to_world_sc(sc, self.color_forward_mm, self.color_right_mm));
         Reading { line_mask: mask, color: classify(d.rgb), owner_line, owner_color: d.owner }
     }
 

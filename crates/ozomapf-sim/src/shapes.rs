@@ -79,7 +79,11 @@ pub fn dist(a: Point, b: Point) -> f64 {
 
 /// Inside a `width_mm x thickness_mm` rectangle centred on `at`, its long side along `angle_deg`.
 pub fn in_bar(at: Point, angle_deg: f64, width_mm: f64, thickness_mm: f64, p: Point) -> bool {
-    let (s, c) = angle_deg.to_radians().sin_cos();
+    in_bar_sc(at, angle_deg.to_radians().sin_cos(), width_mm, thickness_mm, p)
+}
+
+/// [`in_bar`] with the angle's `(sin, cos)` given.
+pub fn in_bar_sc(at: Point, (s, c): (f64, f64), width_mm: f64, thickness_mm: f64, p: Point) -> bool {
     let (x, y) = (p[0] - at[0], p[1] - at[1]);
     let u = x * c + y * s;
     let v = -x * s + y * c;
@@ -103,7 +107,8 @@ pub fn on_outline(r: [f64; 4], width_mm: f64, p: Point) -> bool {
     in_rect(outer, p) && !(inner[2] > 0.0 && inner[3] > 0.0 && in_rect(inner, p))
 }
 
-/// The bounding box of a primitive's stroke (arcs: the whole circle, which is enough for indexing).
+/// The bounding box of a primitive's stroke (an arc's: its end points and the extreme points of
+/// its circle within its sweep, grown by the half width).
 pub fn prim_bbox(prim: &Primitive, half_mm: f64) -> Bbox {
     match *prim {
         Primitive::Line { from, to, .. } => [
@@ -112,9 +117,29 @@ pub fn prim_bbox(prim: &Primitive, half_mm: f64) -> Bbox {
             from[0].max(to[0]) + half_mm,
             from[1].max(to[1]) + half_mm,
         ],
-        Primitive::Arc { center, radius_mm, .. } => {
-            let r = radius_mm + half_mm;
-            [center[0] - r, center[1] - r, center[0] + r, center[1] + r]
+        Primitive::Arc { center, radius_mm, start_deg, sweep_deg, .. } => {
+            let at = |deg: f64| {
+                let (s, c) = deg.to_radians().sin_cos();
+                [center[0] + radius_mm * c, center[1] + radius_mm * s]
+            };
+            let (a, b) = (at(start_deg), at(start_deg + sweep_deg));
+            let mut bb = [a[0].min(b[0]), a[1].min(b[1]), a[0].max(b[0]), a[1].max(b[1])];
+            // The circle's extreme points (0, 90, 180, 270 degrees) the sweep passes.
+            for k in 0..4 {
+                let q = 90.0 * k as f64;
+                let d = if sweep_deg >= 0.0 {
+                    (q - start_deg).rem_euclid(360.0)
+                } else {
+                    (start_deg - q).rem_euclid(360.0)
+                };
+                if d <= sweep_deg.abs() + 1e-9 || sweep_deg.abs() >= 360.0 {
+                    let e = at(q);
+                    bb = [bb[0].min(e[0]), bb[1].min(e[1]), bb[2].max(e[0]), bb[3].max(e[1])];
+                }
+            }
+            // A margin for rounding at the ends of the sweep.
+            let g = half_mm + 1e-6 * radius_mm.max(1.0);
+            [bb[0] - g, bb[1] - g, bb[2] + g, bb[3] + g]
         }
     }
 }
@@ -174,5 +199,54 @@ mod tests {
         assert!(in_disc([1.0, 1.0], 6.5, [1.0, 7.0]));
         assert!(on_outline([0.0, 0.0, 52.0, 52.0], 0.5, [0.2, 26.0]));
         assert!(!on_outline([0.0, 0.0, 52.0, 52.0], 0.5, [1.0, 26.0]));
+    }
+
+    #[test]
+    fn every_point_of_an_arcs_stroke_lies_in_its_box() {
+        // Quarter and half arcs in both directions from every start angle in 15 degree steps.
+        for start in (0..24).map(|k| -180.0 + 15.0 * k as f64) {
+            for sweep in [90.0, -90.0, 180.0, -180.0, 30.0] {
+                let a = Primitive::Arc {
+                    s0_mm: 0.0,
+                    s1_mm: 1.0,
+                    center: [10.0, -5.0],
+                    radius_mm: 26.0,
+                    start_deg: start,
+                    sweep_deg: sweep,
+                };
+                let b = prim_bbox(&a, 2.5);
+                let (mut inside, mut outside) = (0, 0);
+                for i in 0..80 {
+                    for j in 0..80 {
+                        let p = [10.0 - 40.0 + i as f64, -5.0 - 40.0 + j as f64];
+                        let in_box = p[0] >= b[0] && p[1] >= b[1] && p[0] <= b[2] && p[1] <= b[3];
+                        if stroke_s(&a, p, 2.5).is_some() {
+                            assert!(in_box, "{p:?} of start {start} sweep {sweep} outside {b:?}");
+                            inside += 1;
+                        } else if !in_box {
+                            outside += 1;
+                        }
+                    }
+                }
+                assert!(inside > 0 && outside > 0);
+            }
+        }
+        // The box of a quarter arc is a quarter of the circle's (grown by the half width).
+        let q = Primitive::Arc {
+            s0_mm: 0.0,
+            s1_mm: 1.0,
+            center: [0.0, 0.0],
+            radius_mm: 26.0,
+            start_deg: 0.0,
+            sweep_deg: 90.0,
+        };
+        let b = prim_bbox(&q, 2.5);
+        assert!(
+            (b[0] + 2.5).abs() < 1e-3
+                && (b[1] + 2.5).abs() < 1e-3
+                && (b[2] - 28.5).abs() < 1e-3
+                && (b[3] - 28.5).abs() < 1e-3,
+            "{b:?}"
+        );
     }
 }

@@ -47,6 +47,11 @@ struct AgentItem {
     agent: u32,
     kind: ItemKind,
     index: u32,
+    /// A box holding every point the item can cover (a quick rejection before the exact test).
+    bbox: Bbox,
+    /// For a piece, its arc-length range (drawn only where the segment covers part of it).
+    s0_mm: f64,
+    s1_mm: f64,
 }
 
 #[derive(Copy, Clone, Debug)]
@@ -58,17 +63,23 @@ enum MapItem {
     Perimeter,
 }
 
+/// Index cells per tile side: the items that may cover a point are looked up in its quarter tile.
+const INDEX_PER_TILE: usize = 4;
+
 /// The display showing a show.
 pub struct ShowWorld<'a> {
     pub show: &'a Show,
-    tile_mm: f64,
+    /// The side of one cell of the index: a quarter tile ([`INDEX_PER_TILE`]).
+    cell_mm: f64,
     cols: usize,
     rows: usize,
-    /// Per tile (row-major), the agent items and map items that may cover a point in it, map
-    /// items in drawing order.
+    /// Per index cell (row-major), the agent items and map items that may cover a point in it,
+    /// map items in drawing order.
     agent_items: Vec<Vec<AgentItem>>,
     map_items: Vec<Vec<MapItem>>,
     half_line_mm: f64,
+    /// Per agent and bar, `(sin, cos)` of the bar's angle.
+    bar_sc: Vec<Vec<(f64, f64)>>,
     /// Drawn outside the map (the display's own background; white).
     pub outside: Rgb,
 }
@@ -87,17 +98,22 @@ pub struct ShowState {
 
 impl<'a> ShowWorld<'a> {
     pub fn new(show: &'a Show) -> ShowWorld<'a> {
-        let tile_mm = show.display.tile_mm.max(1e-6);
-        let cols = (show.map.width as usize).max(1);
-        let rows = (show.map.height as usize).max(1);
+        let cell_mm = show.display.tile_mm.max(1e-6) / INDEX_PER_TILE as f64;
+        let cols = (show.map.width as usize).max(1) * INDEX_PER_TILE;
+        let rows = (show.map.height as usize).max(1) * INDEX_PER_TILE;
         let mut w = ShowWorld {
             show,
-            tile_mm,
+            cell_mm,
             cols,
             rows,
             agent_items: vec![Vec::new(); cols * rows],
             map_items: vec![Vec::new(); cols * rows],
             half_line_mm: show.display.line_mm / 2.0,
+            bar_sc: show
+                .agents
+                .iter()
+                .map(|a| a.bars.iter().map(|b| b.angle_deg.to_radians().sin_cos()).collect())
+                .collect(),
             outside: [255, 255, 255],
         };
         let m = &show.map;
@@ -122,26 +138,83 @@ impl<'a> ShowWorld<'a> {
         w.add_map(r2b(m.perimeter.rect, m.perimeter.width_mm / 2.0), MapItem::Perimeter);
         for (ai, a) in show.agents.iter().enumerate() {
             for (i, p) in a.path.iter().enumerate() {
-                w.add_agent(
-                    shapes::prim_bbox(p, w.half_line_mm),
-                    AgentItem { agent: ai as u32, kind: ItemKind::Piece, index: i as u32 },
-                );
+                let bbox = shapes::prim_bbox(p, w.half_line_mm);
+                w.add_agent(AgentItem {
+                    agent: ai as u32,
+                    kind: ItemKind::Piece,
+                    index: i as u32,
+                    bbox,
+                    s0_mm: p.s0(),
+                    s1_mm: p.s1(),
+                });
             }
             for (i, b) in a.bars.iter().enumerate() {
                 let r = (b.width_mm.powi(2) + b.thickness_mm.powi(2)).sqrt() / 2.0;
-                w.add_agent(
-                    shapes::disc_bbox(b.at, r),
-                    AgentItem { agent: ai as u32, kind: ItemKind::Bar, index: i as u32 },
-                );
+                let bbox = shapes::disc_bbox(b.at, r);
+                w.add_agent(AgentItem {
+                    agent: ai as u32,
+                    kind: ItemKind::Bar,
+                    index: i as u32,
+                    bbox,
+                    s0_mm: 0.0,
+                    s1_mm: 0.0,
+                });
             }
             for (i, u) in a.uturns.iter().enumerate() {
-                w.add_agent(
-                    shapes::disc_bbox(u.at, u.radius_mm),
-                    AgentItem { agent: ai as u32, kind: ItemKind::Uturn, index: i as u32 },
-                );
+                let bbox = shapes::disc_bbox(u.at, u.radius_mm);
+                w.add_agent(AgentItem {
+                    agent: ai as u32,
+                    kind: ItemKind::Uturn,
+                    index: i as u32,
+                    bbox,
+                    s0_mm: 0.0,
+                    s1_mm: 0.0,
+                });
             }
         }
+        w.prune_map_items();
         w
+    }
+
+    /// The box of index cell `k`, a hair larger (for rounding); an edge cell reaches to infinity
+    /// outwards, since points beyond the map fall into it.
+    fn cell_box(&self, k: usize) -> Bbox {
+        let (c, r) = (k % self.cols, k / self.cols);
+        let e = 1e-6 * self.cell_mm;
+        let lo = |i: usize| if i == 0 { f64::NEG_INFINITY } else { i as f64 * self.cell_mm - e };
+        let hi = |i: usize, n: usize| if i + 1 == n { f64::INFINITY } else { (i + 1) as f64 * self.cell_mm + e };
+        [lo(c), lo(r), hi(c, self.cols), hi(r, self.rows)]
+    }
+
+    /// Drops the map items that cannot be what a point of a cell shows: an outline whose stroke
+    /// misses the cell, and everything drawn below a background or fill covering the whole cell
+    /// (the same answers, fewer tests).
+    fn prune_map_items(&mut self) {
+        let m = &self.show.map;
+        let contains =
+            |r: [f64; 4], b: Bbox| r[0] <= b[0] && r[1] <= b[1] && r[0] + r[2] >= b[2] && r[1] + r[3] >= b[3];
+        let misses_outline = |r: [f64; 4], width_mm: f64, b: Bbox| {
+            let h = width_mm / 2.0;
+            let inner = [r[0] + h, r[1] + h, r[2] - width_mm, r[3] - width_mm];
+            inner[2] > 0.0 && inner[3] > 0.0 && contains(inner, b)
+        };
+        for k in 0..self.map_items.len() {
+            let b = self.cell_box(k);
+            let items = &mut self.map_items[k];
+            items.retain(|item| match *item {
+                MapItem::Border(i) => !misses_outline(m.borders.rects[i as usize], m.borders.width_mm, b),
+                MapItem::Perimeter => !misses_outline(m.perimeter.rect, m.perimeter.width_mm, b),
+                _ => true,
+            });
+            let covering = items.iter().rposition(|item| match *item {
+                MapItem::Background => contains(m.background.rect, b),
+                MapItem::Fill(i) => contains(m.fills[i as usize].rect, b),
+                _ => false,
+            });
+            if let Some(first) = covering {
+                items.drain(..first);
+            }
+        }
     }
 
     fn tiles_of(&self, b: Bbox) -> impl Iterator<Item = usize> + '_ {
@@ -153,11 +226,11 @@ impl<'a> ShowWorld<'a> {
     }
 
     fn col(&self, x: f64) -> usize {
-        ((x / self.tile_mm).floor().max(0.0) as usize).min(self.cols - 1)
+        ((x / self.cell_mm).floor().max(0.0) as usize).min(self.cols - 1)
     }
 
     fn row(&self, y: f64) -> usize {
-        ((y / self.tile_mm).floor().max(0.0) as usize).min(self.rows - 1)
+        ((y / self.cell_mm).floor().max(0.0) as usize).min(self.rows - 1)
     }
 
     fn add_map(&mut self, b: Bbox, item: MapItem) {
@@ -167,23 +240,33 @@ impl<'a> ShowWorld<'a> {
         }
     }
 
-    fn add_agent(&mut self, b: Bbox, item: AgentItem) {
-        let tiles: Vec<usize> = self.tiles_of(b).collect();
+    fn add_agent(&mut self, item: AgentItem) {
+        let tiles: Vec<usize> = self.tiles_of(item.bbox).collect();
         for t in tiles {
             self.agent_items[t].push(item);
         }
     }
 
     /// The topmost agent item covering `p`: its draw key (agent, then order within the agent)
-    /// and colour.
+    /// and colour. The items of a tile are in agent order, so looking from the last one, the
+    /// search ends at the first agent below one that covers `p`.
     fn agent_at(&self, st: &ShowState, tile: usize, p: Point) -> Option<(u64, Rgb, usize)> {
         let show = self.show;
         let mut best: Option<(u64, Rgb, usize)> = None;
-        for it in &self.agent_items[tile] {
+        for it in self.agent_items[tile].iter().rev() {
             let a = it.agent as usize;
+            if best.is_some_and(|(_, _, b)| a < b) {
+                break;
+            }
+            let b = &it.bbox;
+            if p[0] < b[0] || p[1] < b[1] || p[0] > b[2] || p[1] > b[3] {
+                continue;
+            }
             let e = &st.ends[a];
             let agent = &show.agents[a];
             let hit = match it.kind {
+                // Nothing of the piece is drawn unless the segment `[tail, head]` overlaps it.
+                ItemKind::Piece if it.s1_mm <= e.tail || it.s0_mm >= e.head => None,
                 ItemKind::Piece => {
                     let prim = &agent.path[it.index as usize];
                     shapes::stroke_s(prim, p, self.half_line_mm).and_then(|s| {
@@ -202,7 +285,10 @@ impl<'a> ShowWorld<'a> {
                 ItemKind::Bar => {
                     let b = &agent.bars[it.index as usize];
                     Band::of(b.s_mm, e)
-                        .filter(|_| shapes::in_bar(b.at, b.angle_deg, b.width_mm, b.thickness_mm, p))
+                        .filter(|_| {
+                            let sc = self.bar_sc[a][it.index as usize];
+                            shapes::in_bar_sc(b.at, sc, b.width_mm, b.thickness_mm, p)
+                        })
                         .map(|band| ((3u64 << 24) | it.index as u64, self.band_rgb(band)))
                 }
                 ItemKind::Uturn => {
@@ -232,8 +318,8 @@ impl<'a> ShowWorld<'a> {
 
     fn map_at(&self, tile: usize, p: Point) -> Rgb {
         let m = &self.show.map;
-        let mut rgb = None;
-        for item in &self.map_items[tile] {
+        // The last item drawn that covers p (looking from the top).
+        for item in self.map_items[tile].iter().rev() {
             let hit = match *item {
                 MapItem::Background => shapes::in_rect(m.background.rect, p).then_some(m.background.rgb),
                 MapItem::Fill(i) => {
@@ -252,11 +338,11 @@ impl<'a> ShowWorld<'a> {
                     shapes::on_outline(m.perimeter.rect, m.perimeter.width_mm, p).then_some(m.perimeter.rgb)
                 }
             };
-            if hit.is_some() {
-                rgb = hit;
+            if let Some(rgb) = hit {
+                return rgb;
             }
         }
-        rgb.unwrap_or(self.outside)
+        self.outside
     }
 
     fn tile_of(&self, p: Point) -> usize {

@@ -68,3 +68,62 @@ fn drawn_at_matches_the_sampled_frame() {
     }
     assert!(checked > 500, "{checked}");
 }
+
+/// The map as drawn, item by item in drawing order (background, fills, borders, walls,
+/// perimeter), the last one covering `p` winning; white outside.
+fn map_by_hand(show: &Show, p: [f64; 2]) -> [u8; 3] {
+    use ozomapf_sim::shapes::{in_rect, on_outline};
+    let m = &show.map;
+    let mut rgb = [255, 255, 255];
+    if in_rect(m.background.rect, p) {
+        rgb = m.background.rgb;
+    }
+    for f in &m.fills {
+        if in_rect(f.rect, p) {
+            rgb = f.rgb;
+        }
+    }
+    for r in &m.borders.rects {
+        if on_outline(*r, m.borders.width_mm, p) {
+            rgb = m.borders.rgb;
+        }
+    }
+    for l in &m.walls.lines {
+        let prim = ozomapf_show::Primitive::Line { s0_mm: 0.0, s1_mm: 1.0, from: l[0], to: l[1] };
+        if stroke_s(&prim, p, m.walls.width_mm / 2.0).is_some() {
+            rgb = m.walls.rgb;
+        }
+    }
+    if on_outline(m.perimeter.rect, m.perimeter.width_mm, p) {
+        rgb = m.perimeter.rgb;
+    }
+    rgb
+}
+
+#[test]
+fn the_map_is_drawn_as_its_items_say() {
+    // Before the countdown only the map is drawn: every point of a fine grid over the map and a
+    // margin round it (the index drops items that cannot show in a cell; the answers stay).
+    let mut kinds = std::collections::BTreeSet::new();
+    for name in ["snake", "ordering", "swap"] {
+        let show = paper_show(name, Semantics::Standard);
+        let world = ShowWorld::new(&show);
+        let mut state = world.new_state();
+        world.update(show.timeline.countdown_start_s - 1.0, &mut state);
+        let (w, h) = (show.display.width_mm, show.display.height_mm);
+        let mut y = -3.0;
+        while y <= h + 3.0 {
+            let mut x = -3.0;
+            while x <= w + 3.0 {
+                let got = world.drawn_at(&state, [x, y]);
+                let want = map_by_hand(&show, [x, y]);
+                assert_eq!(got.rgb, want, "{name} at ({x}, {y})");
+                kinds.insert(want);
+                x += 0.25;
+            }
+            y += 0.37;
+        }
+    }
+    // Background, border, wall, start and goal tints, outside at least.
+    assert!(kinds.len() >= 5, "{kinds:?}");
+}

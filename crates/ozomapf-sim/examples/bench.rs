@@ -99,7 +99,7 @@ fn cpu_s() -> f64 {
     (tick(11) + tick(12)) / 100.0
 }
 
-/// 2. The paper's plans as `ozomapf experiment` runs them (its four maps solved under both
+/// Part 2: the paper's plans as `ozomapf experiment` runs them (its four maps solved under both
 /// semantics, a plan identical under both run once: 7 plans), 32 runs each with seed 0 and the
 /// default noise, on one thread: simulated robot-seconds per CPU-second, and a fingerprint of
 /// every outcome and final pose (the same fingerprint = the same results).

@@ -7,7 +7,7 @@
 //! 2. Simulated robot-seconds per CPU-second on the paper's plans (the 7 plans of
 //!    `ozomapf experiment`, 32 runs each, seed 0, default noise, one thread; target: at least
 //!    5,000), with a fingerprint of the results. `PAPER_ONLY=1` runs only this part, `RUNS=n`
-//!    changes the runs per plan.
+//!    changes the runs per plan, `DETAIL=1` prints every failure.
 
 use ozomapf_core::formats::builtin::builtin;
 use ozomapf_core::{Agent, Cell, Grid, Instance, Plan, Semantics};
@@ -133,6 +133,11 @@ fn paper_plans(program: &ozomapf_program::Program, noise: &NoiseConfig) {
             let text = format!("{:?}{:?}", r.outcome, r.final_poses);
             for b in text.bytes() {
                 fingerprint = (fingerprint ^ b as u64).wrapping_mul(0x0000_0100_0000_01b3);
+            }
+        }
+        if std::env::var("DETAIL").is_ok() {
+            for r in rs.iter().filter(|r| !r.outcome.is_success()) {
+                println!("    run {}: {:?}", r.run_index, r.outcome);
             }
         }
         let ok = rs.iter().filter(|r| r.outcome.is_success()).count();

@@ -1,5 +1,6 @@
 //! Runs one show of a paper map and prints the outcome (a quick look while developing):
-//! `cargo run --release -p ozomapf-sim --example run_one -- snake standard [noise.toml] [seed]`.
+//! `cargo run --release -p ozomapf-sim --example run_one -- snake standard [noise.toml|default|off] [seed]`
+//! (`RUN=i` the run index, `TRACE=file.json` writes the trace, `PLAN=1` prints the plan).
 
 use ozomapf_core::formats::builtin::builtin;
 use ozomapf_core::Semantics;
@@ -13,6 +14,7 @@ fn main() {
     let name = args.get(1).map_or("snake", |s| s.as_str());
     let semantics: Semantics = args.get(2).map_or(Semantics::Standard, |s| s.parse().expect("semantics"));
     let noise = match args.get(3) {
+        Some(p) if p == "default" => NoiseConfig::default_noise(),
         Some(p) if p != "off" => NoiseConfig::from_toml(&std::fs::read_to_string(p).expect("read"), p).expect("noise"),
         _ => NoiseConfig::off(),
     };
@@ -28,7 +30,8 @@ fn main() {
     }
     let show = compile(&instance, &plan, &Profile::default()).expect("show");
     let program = reflex(&SpeedTable::default(), Some(Color::Red));
-    let opts = SimOptions { seed, record_trace: std::env::var("TRACE").is_ok(), ..SimOptions::default() };
+    let run_index = std::env::var("RUN").ok().and_then(|r| r.parse().ok()).unwrap_or(0);
+    let opts = SimOptions { seed, run_index, record_trace: std::env::var("TRACE").is_ok(), ..SimOptions::default() };
     let r = simulate(&show, &program, &noise, &opts);
     println!("{} {}: {:?}", name, semantics, r.outcome);
     println!("uturns {:?} intersections {:?} sim {:.2} s", r.uturns, r.intersections, r.sim_time_s);

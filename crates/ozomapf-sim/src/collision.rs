@@ -18,6 +18,37 @@ pub struct Contacts {
     blocked_s: Vec<f64>,
     /// The first contact of the run: `(i, j, t_s, point)`.
     pub first: Option<(usize, usize, f64, [f64; 2])>,
+    /// Every contact of the run, in the order they began (for the referee: a failure that
+    /// follows a contact is a collision).
+    pub log: Vec<ContactSpan>,
+    /// Per pair: the index in `log` of its current contact.
+    span: Vec<usize>,
+}
+
+/// One contact between two bodies, from its first step to its last.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub struct ContactSpan {
+    pub a: usize,
+    pub b: usize,
+    pub from_s: f64,
+    pub to_s: f64,
+    /// Where it began (the touching point).
+    pub at: [f64; 2],
+    /// Whether the pair was blocked for longer than the block time during it.
+    pub blocked: bool,
+}
+
+impl ContactSpan {
+    /// Whether robot `i` is one of the pair; the other one then.
+    pub fn other(&self, i: usize) -> Option<usize> {
+        if self.a == i {
+            Some(self.b)
+        } else if self.b == i {
+            Some(self.a)
+        } else {
+            None
+        }
+    }
 }
 
 /// A pair that has been in contact too long.
@@ -31,7 +62,14 @@ pub struct Blocked {
 
 impl Contacts {
     pub fn new(n: usize) -> Contacts {
-        Contacts { n, since_s: vec![f64::NAN; n * n], blocked_s: vec![0.0; n * n], first: None }
+        Contacts {
+            n,
+            since_s: vec![f64::NAN; n * n],
+            blocked_s: vec![0.0; n * n],
+            first: None,
+            log: Vec::new(),
+            span: vec![usize::MAX; n * n],
+        }
     }
 
     /// Separates overlapping bodies, marks who is in contact, and returns a pair in contact for
@@ -91,14 +129,25 @@ impl Contacts {
                     if self.first.is_none() {
                         self.first = Some((i, j, t_s, at));
                     }
+                    self.span[i * n + j] = self.log.len();
+                    self.log.push(ContactSpan { a: i, b: j, from_s: t_s, to_s: t_s, at, blocked: false });
                 }
                 let since = *since;
+                let span = self.span[i * n + j];
+                if let Some(c) = self.log.get_mut(span) {
+                    c.to_s = t_s;
+                }
                 let held = &mut self.blocked_s[i * n + j];
                 if impeded.get(i).copied().unwrap_or(false) || impeded.get(j).copied().unwrap_or(false) {
                     *held += dt_s;
                 }
-                if blocked.is_none() && *held > block_s {
-                    blocked = Some(Blocked { a: i, b: j, since_s: since, at });
+                if *held > block_s {
+                    if let Some(c) = self.log.get_mut(span) {
+                        c.blocked = true;
+                    }
+                    if blocked.is_none() {
+                        blocked = Some(Blocked { a: i, b: j, since_s: since, at });
+                    }
                 }
             }
         }
@@ -140,5 +189,15 @@ mod tests {
         poses[1].x_mm -= 1.0;
         assert!(c.resolve(&mut poses, 15.0, &mut touch, &[false, false], &[false, true], 2.0, 0.5, 1.0).is_some());
         assert_eq!(c.first.map(|f| (f.0, f.1)), Some((0, 1)));
+        assert_eq!(c.log.len(), 1);
+        assert_eq!((c.log[0].from_s, c.log[0].to_s, c.log[0].blocked), (0.0, 2.0, true));
+        assert_eq!((c.log[0].other(1), c.log[0].other(0), c.log[0].other(2)), (Some(0), Some(1), None));
+        // Apart, then touching again: a second contact.
+        poses[1].x_mm += 20.0;
+        c.resolve(&mut poses, 15.0, &mut touch, &[false, false], &[false, false], 2.5, 0.5, 1.0);
+        poses[1].x_mm -= 21.0;
+        c.resolve(&mut poses, 15.0, &mut touch, &[false, false], &[false, false], 3.0, 0.5, 1.0);
+        assert_eq!(c.log.len(), 2);
+        assert_eq!((c.log[1].from_s, c.log[1].blocked), (3.0, false));
     }
 }

@@ -98,6 +98,9 @@ pub struct Firmware {
     /// Intersections reported to the program, and missed (noise).
     pub intersections: u32,
     pub missed_intersections: u32,
+    /// When the firmware last drove over an intersection without reporting it (observable on
+    /// the robot: it does not read the colour there; `-inf` if never).
+    pub last_missed_s: f64,
 }
 
 const CODE_COLORS: [Color; 5] = [Color::Red, Color::Yellow, Color::Cyan, Color::Green, Color::Magenta];
@@ -120,6 +123,7 @@ impl Firmware {
             uturns: 0,
             intersections: 0,
             missed_intersections: 0,
+            last_missed_s: f64::NEG_INFINITY,
         }
     }
 
@@ -244,6 +248,7 @@ fn run_activity(robot: &mut SimRobot, params: &RobotParams, cfg: &NoiseConfig, t
             } else if wide && !fw.prev_wide {
                 if cfg.intersection.enabled && robot.noise.intersection_rng.chance(cfg.intersection.miss_p) {
                     fw.missed_intersections += 1;
+                    fw.last_missed_s = t_s;
                     still_leaving = true;
                 } else {
                     fw.intersections += 1;

@@ -32,7 +32,7 @@ pub mod trace;
 
 pub use controller::{Controller, DetachedIo};
 pub use noise::NoiseConfig;
-pub use outcome::{FailureClass, JudgeParams, Outcome};
+pub use outcome::{FailureClass, JudgeParams, Outcome, RobotWatch};
 pub use robot::RobotParams;
 pub use runner::{
     run_many, run_many_with, simulate, simulate_controlled, simulate_in, simulate_programs, FinalPose, RunResult,

@@ -1,28 +1,37 @@
 //! The referee: decides each run's outcome from what can be observed (the robots' poses, their
-//! contacts, what lies under their sensors, and where each robot's own line is drawn), never
-//! from the noise that was drawn.
+//! contacts, what lies under their sensors, where each robot's own line is drawn, and what a
+//! watcher sees a robot do: it turns round, it drives over a bar without reading it), never from
+//! the noise that was drawn.
 //!
 //! - **Success**: when the show has ended and `settle_s` more has passed, every robot's body
 //!   centre is within `goal_tolerance_mm` of its goal tile's centre.
-//! - Otherwise the run fails with the earliest of these observed causes (the time and place
-//!   where it began):
-//!   - **collision**: two bodies stay in contact for longer than `collision_block_s`;
-//!   - **incorrect detection** (the robot misread what the display told it): it faces the wrong
-//!     way on its own path (heading more than `wrong_heading_deg` off the path's direction where
-//!     it stands, within `on_path_mm` of the path) for longer than `incorrect_s`, or it has left
-//!     its path (more than `off_path_mm` from it) while a line, someone else's or a stray piece
-//!     of its own, is under its sensors, for longer than `incorrect_s`;
-//!   - **lost line**: no line under any of its sensors while its own segment is more than
-//!     `lost_margin_mm` away, for longer than `lost_s`.
-//!   - If none was observed and a robot still ends off its goal, the failure is that robot's,
-//!     at the end: lost line when no line is under it, else incorrect detection.
+//! - Otherwise the robots off their goal have failed. The referee watches every robot all run
+//!   long for *episodes*: it faces the wrong way on its own path (heading more than
+//!   `wrong_heading_deg` off the path's direction, within `on_path_mm` of the path), or it has
+//!   left its path (more than `off_path_mm`) with a line under its sensors, for longer than
+//!   `incorrect_s`; or no line is under its sensors while its own segment is more than
+//!   `lost_margin_mm` away, for longer than `lost_s`; or it is blocked against another robot
+//!   for longer than `collision_block_s`. An episode ends when the robot is back to normal (on
+//!   its path, facing along it, on a line, near its segment) for `recover_s`: a robot that
+//!   recovers is not a failure, and its episode is forgotten. A failed robot's failure is its
+//!   first episode that never ended (else "ended off its goal", at the end), and the run's
+//!   failure is the failed robot whose failure began first, classified as the paper does
+//!   (Table 4):
+//!   - **collision**: the robot was blocked against another, or its failure began while it
+//!     touched another robot or within `contact_window_s` after (a line lost or a detour
+//!     taken after a bump), or it ended off its goal with no episode after touching one;
+//!   - **incorrect detection**: it faces the wrong way on its path (a U-turn code missed or
+//!     doubled, a wrong direction taken, a wrong orientation after a wait) or left its path on a
+//!     line (a wrong direction, someone else's line), or it lost the line within
+//!     `contact_window_s` after driving over a bar without reading it (an intersection missed);
+//!   - **lost line**: neither came first.
 //!
 //! Where a robot is on its own path is tracked continuously (the nearest point of its path near
 //! where it was; where the way out and the way back of a U-turn overlap, the one nearer to where
 //! the robot should be, half a trail behind the planned position).
 
 use crate::classify::is_line;
-use crate::collision::Blocked;
+use crate::collision::{Blocked, ContactSpan};
 use crate::drive::Pose;
 use crate::sensors::Reading;
 use crate::shapes::nearest_s;
@@ -55,6 +64,11 @@ pub struct JudgeParams {
     pub off_path_mm: f64,
     /// How often the referee looks (s).
     pub observe_dt_s: f64,
+    /// An episode ends when the robot has been back to normal this long (0.5 s).
+    pub recover_s: f64,
+    /// A failure beginning this soon after a contact (or after a bar driven over unread) is put
+    /// down to it (3 s).
+    pub contact_window_s: f64,
 }
 
 impl Default for JudgeParams {
@@ -70,6 +84,8 @@ impl Default for JudgeParams {
             on_path_mm: 10.0,
             off_path_mm: 12.0,
             observe_dt_s: 0.02,
+            recover_s: 0.5,
+            contact_window_s: 3.0,
         }
     }
 }
@@ -139,7 +155,26 @@ struct Watch {
     lost: Since,
     wrong_heading: Since,
     off_path: Since,
-    reported: bool,
+    normal: Since,
+    /// The robot's current episode (from which it has not recovered yet).
+    open: Option<Event>,
+    /// Episodes it recovered from.
+    recovered: u32,
+    /// From t = 0 on: how far its body centre was ahead of its segment's head, and behind its
+    /// tail, at most (along its path, mm; negative: never).
+    ahead_mm: f64,
+    behind_mm: f64,
+}
+
+/// What the referee saw of one robot (diagnostics; the outcome is decided from the same).
+#[derive(Copy, Clone, Debug, PartialEq, Serialize)]
+pub struct RobotWatch {
+    /// Episodes the robot recovered from.
+    pub recovered: u32,
+    /// From t = 0 on: the most its body centre was ahead of its segment's head, and behind its
+    /// segment's tail, along its path (mm; negative when it never was).
+    pub ahead_mm: f64,
+    pub behind_mm: f64,
 }
 
 /// The referee of one run over a show.
@@ -147,13 +182,19 @@ pub struct Referee<'a> {
     show: &'a Show,
     params: JudgeParams,
     watch: Vec<Watch>,
-    events: Vec<Event>,
 }
 
 impl<'a> Referee<'a> {
     pub fn new(show: &'a Show, params: JudgeParams) -> Referee<'a> {
         let n = show.agents.len();
-        Referee { show, params, watch: vec![Watch::default(); n], events: Vec::new() }
+        let w = Watch { ahead_mm: f64::NEG_INFINITY, behind_mm: f64::NEG_INFINITY, ..Watch::default() };
+        Referee { show, params, watch: vec![w; n] }
+    }
+
+    /// What the referee saw of robot `i`.
+    pub fn robot_watch(&self, i: usize) -> RobotWatch {
+        let w = &self.watch[i];
+        RobotWatch { recovered: w.recovered, ahead_mm: w.ahead_mm, behind_mm: w.behind_mm }
     }
 
     pub fn params(&self) -> &JudgeParams {
@@ -165,9 +206,6 @@ impl<'a> Referee<'a> {
         let agent = &self.show.agents[i];
         let p = [pose.x_mm, pose.y_mm];
         let w = &mut self.watch[i];
-        if w.reported {
-            return;
-        }
         let s_ref = (ends.black_red + ends.blue_black) / 2.0;
         // Where it is on its own path: the nearest point near where it was.
         let (lo, hi) = (w.s_mm - 20.0, w.s_mm + 40.0);
@@ -204,6 +242,25 @@ impl<'a> Referee<'a> {
         let wrong =
             w.wrong_heading.hold(d_own < pr.on_path_mm && heading_err > pr.wrong_heading_deg, t_s, p, pr.incorrect_s);
         let off = w.off_path.hold(d_own > pr.off_path_mm && sees_line, t_s, p, pr.incorrect_s);
+        if t_s >= 0.0 && d_own < pr.on_path_mm {
+            w.ahead_mm = w.ahead_mm.max(s - ends.head);
+            w.behind_mm = w.behind_mm.max(ends.tail - s);
+        }
+        let normal = sees_line
+            && d_own < pr.on_path_mm
+            && heading_err <= pr.wrong_heading_deg
+            && d_vis <= pr.lost_margin_mm
+            && !w.lost.on
+            && !w.wrong_heading.on
+            && !w.off_path.on;
+        let recovered = w.normal.hold(normal, t_s, p, pr.recover_s);
+        if recovered && w.open.as_ref().is_some_and(|e| e.class != FailureClass::Collision) {
+            w.open = None;
+            w.recovered += 1;
+        }
+        if w.open.is_some() {
+            return;
+        }
         let event = if wrong {
             Some((
                 FailureClass::IncorrectDetection,
@@ -227,57 +284,330 @@ impl<'a> Referee<'a> {
             None
         };
         if let Some((class, since, detail)) = event {
-            w.reported = true;
-            self.events.push(Event { class, robot: i, t_s: since.t_s, at: since.at, detail });
+            w.open = Some(Event { class, robot: i, t_s: since.t_s, at: since.at, detail });
         }
     }
 
-    /// Two robots blocked against each other.
+    /// Two robots blocked against each other: an episode of each (one that does not end).
     pub fn collision(&mut self, b: &Blocked) {
-        if self.events.iter().any(|e| e.class == FailureClass::Collision) {
-            return;
+        for (i, j) in [(b.a, b.b), (b.b, b.a)] {
+            let Some(w) = self.watch.get_mut(i) else { continue };
+            if w.open.as_ref().is_some_and(|e| e.class == FailureClass::Collision) {
+                continue;
+            }
+            // Blocked: that is what the robot's failure, if any, began with.
+            if w.open.as_ref().is_none_or(|e| e.t_s > b.since_s) {
+                w.open = Some(Event {
+                    class: FailureClass::Collision,
+                    robot: i,
+                    t_s: b.since_s,
+                    at: b.at,
+                    detail: format!("blocked against robot {j}"),
+                });
+            }
         }
-        self.events.push(Event {
-            class: FailureClass::Collision,
-            robot: b.a,
-            t_s: b.since_s,
-            at: b.at,
-            detail: format!("robots {} and {} blocked against each other", b.a, b.b),
-        });
     }
 
-    /// The outcome at the end of the run.
-    pub fn outcome(&self, poses: &[Pose], readings: &[Reading], t_s: f64) -> Outcome {
+    /// The outcome at the end of the run: `contacts` every contact of the run, `last_missed_s`
+    /// per robot when it last drove over a bar without reading it.
+    pub fn outcome(
+        &self,
+        poses: &[Pose],
+        readings: &[Reading],
+        t_s: f64,
+        contacts: &[ContactSpan],
+        last_missed_s: &[f64],
+    ) -> Outcome {
         let tile = self.show.display.tile_mm;
-        let mut worst: Option<(usize, f64)> = None;
+        let pr = &self.params;
+        let mut decided: Option<Event> = None;
         for (i, (a, pose)) in self.show.agents.iter().zip(poses).enumerate() {
             let g = [(a.goal.x as f64 + 0.5) * tile, (a.goal.y as f64 + 0.5) * tile];
             let d = crate::shapes::dist(g, [pose.x_mm, pose.y_mm]);
-            if d > self.params.goal_tolerance_mm && worst.is_none_or(|(_, wd)| d > wd) {
-                worst = Some((i, d));
+            if d <= pr.goal_tolerance_mm {
+                continue;
+            }
+            let e = self.failure_of(i, d, pose, readings.get(i), t_s, contacts, last_missed_s.get(i).copied());
+            if decided.as_ref().is_none_or(|x| e.t_s < x.t_s) {
+                decided = Some(e);
             }
         }
-        let Some((i, d)) = worst else { return Outcome::Success };
-        if let Some(e) = self.events.iter().min_by(|a, b| a.t_s.total_cmp(&b.t_s)) {
-            return Outcome::Failure {
+        match decided {
+            None => Outcome::Success,
+            Some(e) => Outcome::Failure {
                 class: e.class,
                 robot: e.robot,
                 t_s: e.t_s,
                 x_mm: e.at[0],
                 y_mm: e.at[1],
-                detail: e.detail.clone(),
+                detail: e.detail,
+            },
+        }
+    }
+
+    /// The failure of robot `i`, which ended `d_mm` from its goal.
+    #[allow(clippy::too_many_arguments)]
+    fn failure_of(
+        &self,
+        i: usize,
+        d_mm: f64,
+        pose: &Pose,
+        reading: Option<&Reading>,
+        t_end_s: f64,
+        contacts: &[ContactSpan],
+        last_missed_s: Option<f64>,
+    ) -> Event {
+        let pr = &self.params;
+        let window = pr.contact_window_s;
+        let ended = format!("ended {d_mm:.0} mm from its goal");
+        let Some(e) = self.watch[i].open.clone() else {
+            // No episode: it stopped short, or was pushed off after a contact.
+            if let Some(c) = contacts.iter().rev().find(|c| c.other(i).is_some()) {
+                let j = c.other(i).unwrap_or(i);
+                return Event {
+                    class: FailureClass::Collision,
+                    robot: i,
+                    t_s: c.from_s,
+                    at: c.at,
+                    detail: format!("touched robot {j} at {:.2} s, {ended}", c.from_s),
+                };
+            }
+            let line = reading.is_some_and(|r| r.any_line() || is_line(r.color));
+            return Event {
+                class: if line { FailureClass::IncorrectDetection } else { FailureClass::LostLine },
+                robot: i,
+                t_s: t_end_s,
+                at: [pose.x_mm, pose.y_mm],
+                detail: ended,
+            };
+        };
+        if e.class == FailureClass::Collision {
+            return Event { detail: format!("{}, {ended}", e.detail), ..e };
+        }
+        // A contact under way when it began, or ended less than the window before.
+        let bump = contacts
+            .iter()
+            .filter(|c| c.other(i).is_some())
+            .find(|c| c.from_s <= e.t_s + pr.observe_dt_s && c.to_s >= e.t_s - window);
+        if let Some(c) = bump {
+            let j = c.other(i).unwrap_or(i);
+            return Event {
+                class: FailureClass::Collision,
+                robot: i,
+                t_s: c.from_s,
+                at: c.at,
+                detail: format!("touched robot {j} at {:.2} s, then {}; {ended}", c.from_s, e.detail),
             };
         }
-        let r = &readings[i];
-        let class =
-            if r.any_line() || is_line(r.color) { FailureClass::IncorrectDetection } else { FailureClass::LostLine };
-        Outcome::Failure {
-            class,
-            robot: i,
-            t_s,
-            x_mm: poses[i].x_mm,
-            y_mm: poses[i].y_mm,
-            detail: format!("ended {d:.0} mm from its goal"),
+        if e.class == FailureClass::LostLine {
+            if let Some(m) = last_missed_s.filter(|m| *m <= e.t_s && *m >= e.t_s - window) {
+                return Event {
+                    class: FailureClass::IncorrectDetection,
+                    detail: format!("drove over a bar without reading it at {m:.2} s, then {}; {ended}", e.detail),
+                    ..e
+                };
+            }
         }
+        Event { detail: format!("{}; {ended}", e.detail), ..e }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! Hand-made runs: two robots driving along two parallel rows, their poses and readings
+    //! written by the test, what goes wrong chosen per test.
+    use super::*;
+    use crate::collision::ContactSpan;
+    use ozomapf_core::{Agent, Cell, Grid, Instance, Plan};
+    use ozomapf_program::Color;
+    use ozomapf_show::{compile, Profile};
+
+    fn two_rows() -> Show {
+        let agents =
+            (0..2).map(|i| Agent { name: format!("a{i}"), start: Cell::new(0, i), goal: Cell::new(5, i) }).collect();
+        let instance = Instance { title: "rows".into(), grid: Grid::open(6, 2), agents };
+        let plan = Plan::from_cells((0..2).map(|i| (0..6).map(|x| Cell::new(x, i)).collect()).collect());
+        compile(&instance, &plan, &Profile::default()).expect("show")
+    }
+
+    const ON_LINE: Reading = Reading { line_mask: 0b0011100, color: Color::Black, owner_line: None, owner_color: None };
+    const NO_LINE: Reading = Reading { line_mask: 0, color: Color::White, owner_line: None, owner_color: None };
+
+    /// Where a robot riding its segment 8 mm behind the planned position is at `t_s`.
+    fn riding(show: &Show, i: usize, t_s: f64) -> Pose {
+        let a = &show.agents[i];
+        let s = (a.keyframes.p.eval(t_s) - 8.0).max(0.0);
+        let prim = piece_at(&a.path, s).expect("piece");
+        let q = prim.point_at(s);
+        Pose { x_mm: q[0], y_mm: q[1], theta_rad: prim.heading_deg_at(s).to_radians() }
+    }
+
+    /// Runs the referee over a whole run: `robot(i, t)` gives each robot's pose and reading.
+    fn judge(
+        show: &Show,
+        contacts: &[ContactSpan],
+        missed: &[f64],
+        blocked: Option<Blocked>,
+        robot: impl Fn(usize, f64) -> (Pose, Reading),
+    ) -> Outcome {
+        let mut r = Referee::new(show, JudgeParams::default());
+        let dt = r.params().observe_dt_s;
+        let t_stop = show.timeline.t_end_s + r.params().settle_s;
+        let steps = (t_stop / dt).ceil() as usize;
+        let mut last = vec![(riding(show, 0, 0.0), ON_LINE); show.agents.len()];
+        for k in 0..=steps {
+            let t = k as f64 * dt;
+            for (i, l) in last.iter_mut().enumerate() {
+                *l = robot(i, t);
+                r.observe(i, t, &l.0, &l.1, &show.agents[i].keyframes.at(t.min(show.timeline.t_end_s)));
+            }
+            if let Some(b) = blocked.filter(|b| (t - b.since_s - 1.1).abs() < dt / 2.0) {
+                r.collision(&b);
+            }
+        }
+        let poses: Vec<Pose> = last.iter().map(|l| l.0).collect();
+        let readings: Vec<Reading> = last.iter().map(|l| l.1).collect();
+        r.outcome(&poses, &readings, t_stop, contacts, missed)
+    }
+
+    fn failure(o: &Outcome) -> (FailureClass, usize, f64) {
+        match o {
+            Outcome::Failure { class, robot, t_s, .. } => (*class, *robot, *t_s),
+            Outcome::Success => panic!("a success"),
+        }
+    }
+
+    /// Stands still from `t0_s` on, where it was then, reading `reading`.
+    fn stuck(show: &Show, i: usize, t_s: f64, t0_s: f64, reading: Reading) -> (Pose, Reading) {
+        if t_s < t0_s {
+            (riding(show, i, t_s), ON_LINE)
+        } else {
+            (riding(show, i, t0_s), reading)
+        }
+    }
+
+    #[test]
+    fn robots_riding_their_segments_succeed() {
+        let show = two_rows();
+        let o = judge(&show, &[], &[f64::NEG_INFINITY; 2], None, |i, t| (riding(&show, i, t), ON_LINE));
+        // At the end the robots stand 8 mm short of the goal centre, within the tolerance.
+        assert_eq!(o, Outcome::Success);
+    }
+
+    #[test]
+    fn a_robot_that_stops_loses_its_line() {
+        let show = two_rows();
+        let o = judge(&show, &[], &[f64::NEG_INFINITY; 2], None, |i, t| {
+            if i == 1 {
+                stuck(&show, i, t, 3.0, NO_LINE)
+            } else {
+                (riding(&show, i, t), ON_LINE)
+            }
+        });
+        let (class, robot, t) = failure(&o);
+        assert_eq!((class, robot), (FailureClass::LostLine, 1));
+        // It began when the tail of its segment (the trail of the last 1.2 s) had passed it by
+        // 12 mm: it stopped 8 mm behind the planned position at 3 s, so 1.2 s + 4 mm later.
+        assert!((t - 4.32).abs() < 0.05, "{t}");
+    }
+
+    #[test]
+    fn a_recovered_robot_is_no_failure_and_the_failed_one_is_named() {
+        let show = two_rows();
+        // Robot 0 loses its line from 1 to 3.5 s (an episode: longer than lost_s), then rides
+        // on to its goal; robot 1 turns round at 6 s (a doubled U-turn, say) and stays.
+        let o = judge(&show, &[], &[f64::NEG_INFINITY; 2], None, |i, t| {
+            if i == 0 {
+                let mut p = riding(&show, 0, t);
+                if (1.0..3.5).contains(&t) {
+                    p.y_mm += 20.0;
+                    return (p, NO_LINE);
+                }
+                (p, ON_LINE)
+            } else {
+                let (mut p, r) = stuck(&show, 1, t, 6.0, ON_LINE);
+                if t >= 6.0 {
+                    p.theta_rad += std::f64::consts::PI;
+                }
+                (p, r)
+            }
+        });
+        let (class, robot, t) = failure(&o);
+        assert_eq!((class, robot), (FailureClass::IncorrectDetection, 1));
+        assert!((t - 6.0).abs() < 0.05, "{t}");
+        let Outcome::Failure { detail, .. } = o else { unreachable!() };
+        assert!(detail.contains("faces 180 deg off its path"), "{detail}");
+    }
+
+    #[test]
+    fn a_bumped_robot_that_loses_its_line_is_a_collision() {
+        let show = two_rows();
+        // Robot 1 touches robot 0 at 4 s for 0.2 s; robot 0 is pushed off and loses the line.
+        let bump = ContactSpan { a: 0, b: 1, from_s: 4.0, to_s: 4.2, at: [150.0, 52.0], blocked: false };
+        let push = |i: usize, t: f64| {
+            if i == 0 && t >= 4.1 {
+                let mut p = riding(&show, 0, 4.1);
+                p.y_mm -= 18.0;
+                (p, NO_LINE)
+            } else {
+                (riding(&show, i, t), ON_LINE)
+            }
+        };
+        let o = judge(&show, &[bump], &[f64::NEG_INFINITY; 2], None, push);
+        let (class, robot, t) = failure(&o);
+        assert_eq!((class, robot, t), (FailureClass::Collision, 0, 4.0));
+        // The same failure without the contact is a lost line.
+        let o = judge(&show, &[], &[f64::NEG_INFINITY; 2], None, push);
+        assert_eq!(failure(&o).0, FailureClass::LostLine);
+        // A contact long before it is not its cause.
+        let early = ContactSpan { from_s: 0.5, to_s: 0.6, ..bump };
+        let o = judge(&show, &[early], &[f64::NEG_INFINITY; 2], None, push);
+        assert_eq!(failure(&o).0, FailureClass::LostLine);
+    }
+
+    #[test]
+    fn a_wedged_robot_is_a_collision() {
+        let show = two_rows();
+        // Robot 1 is held from 5 s on against robot 0, on its line, never reaching its goal.
+        let b = Blocked { a: 0, b: 1, since_s: 5.0, at: [200.0, 52.0] };
+        let wedge = ContactSpan { a: 0, b: 1, from_s: 5.0, to_s: 20.0, at: b.at, blocked: true };
+        let hold =
+            |i: usize, t: f64| if i == 1 { stuck(&show, 1, t, 5.0, ON_LINE) } else { (riding(&show, i, t), ON_LINE) };
+        let o = judge(&show, &[wedge], &[f64::NEG_INFINITY; 2], Some(b), hold);
+        assert_eq!(failure(&o), (FailureClass::Collision, 1, 5.0));
+        // Without the block event, the contact alone decides it.
+        let o = judge(&show, &[wedge], &[f64::NEG_INFINITY; 2], None, hold);
+        assert_eq!(failure(&o).0, FailureClass::Collision);
+    }
+
+    #[test]
+    fn a_bar_driven_over_unread_then_a_lost_line_is_an_incorrect_detection() {
+        let show = two_rows();
+        let stop =
+            |i: usize, t: f64| if i == 1 { stuck(&show, 1, t, 3.0, NO_LINE) } else { (riding(&show, i, t), ON_LINE) };
+        let o = judge(&show, &[], &[f64::NEG_INFINITY, 2.5], None, stop);
+        let (class, robot, _) = failure(&o);
+        assert_eq!((class, robot), (FailureClass::IncorrectDetection, 1));
+        let Outcome::Failure { detail, .. } = o else { unreachable!() };
+        assert!(detail.contains("without reading it at 2.50 s"), "{detail}");
+        // A bar missed long before (or by the other robot) is not the cause.
+        let o = judge(&show, &[], &[2.5, -5.0], None, stop);
+        assert_eq!(failure(&o).0, FailureClass::LostLine);
+    }
+
+    #[test]
+    fn a_robot_that_leaves_its_path_on_a_line_is_an_incorrect_detection() {
+        let show = two_rows();
+        // From 2 s robot 0 rides 25 mm beside its path on some line (another robot's, say).
+        let o = judge(&show, &[], &[f64::NEG_INFINITY; 2], None, |i, t| {
+            let mut p = riding(&show, i, t);
+            if i == 0 && t >= 2.0 {
+                p.y_mm += 25.0;
+            }
+            (p, ON_LINE)
+        });
+        let (class, robot, t) = failure(&o);
+        assert_eq!((class, robot), (FailureClass::IncorrectDetection, 0));
+        assert!((t - 2.0).abs() < 0.05, "{t}");
     }
 }

@@ -11,7 +11,7 @@ use crate::controller::Controller;
 use crate::drive::{integrate, Pose, Wheels};
 use crate::firmware::{after_motion, control, Firmware};
 use crate::noise::{NoiseConfig, RobotNoise};
-use crate::outcome::{JudgeParams, Outcome, Referee};
+use crate::outcome::{JudgeParams, Outcome, Referee, RobotWatch};
 use crate::robot::{RobotParams, SimRobot};
 use crate::sensors::{mask_text, Reading};
 use crate::surface::{ShowWorld, World};
@@ -74,6 +74,9 @@ pub struct RunResult {
     /// diagnostics; the outcome never looks at them).
     pub uturns: Vec<u32>,
     pub intersections: Vec<u32>,
+    /// Per robot, what the referee saw (episodes recovered from, the most it was ahead of or
+    /// behind its segment).
+    pub watch: Vec<RobotWatch>,
 }
 
 impl RunResult {
@@ -241,10 +244,12 @@ pub fn simulate_controlled<'c, W: World>(
     }
 
     let readings: Vec<Reading> = robots.iter().map(|r| r.reading).collect();
+    let missed: Vec<f64> = robots.iter().map(|r| r.firmware.last_missed_s).collect();
     RunResult {
         seed: opts.seed,
         run_index: opts.run_index,
-        outcome: referee.outcome(&poses, &readings, t),
+        outcome: referee.outcome(&poses, &readings, t, &contacts.log, &missed),
+        watch: (0..n).map(|i| referee.robot_watch(i)).collect(),
         final_poses: poses
             .iter()
             .map(|p| FinalPose { x_mm: p.x_mm, y_mm: p.y_mm, heading_deg: p.heading_deg() })

@@ -9,6 +9,7 @@ use crate::segment;
 use crate::show::*;
 use crate::tight_uturns;
 use crate::timing;
+use crate::unread;
 use ozomapf_core::validate::bind_paths;
 use ozomapf_core::{validate, Cell, Instance, Plan, Semantics, Violation};
 
@@ -90,6 +91,10 @@ pub fn compile_with(
     let clearance = clearance::check(&movers, profile.robot.radius_mm, tile, step, profile.robot.clearance_dt_s);
     let names: Vec<&str> = agents.iter().map(|a| a.name.as_str()).collect();
     let tight_uturns = tight_uturns::check(&names, &paths, step);
+    let unread_stretches = agents
+        .iter()
+        .flat_map(|a| unread::check(&a.name, &a.bars, a.centres.last().copied().unwrap_or(0.0), tile))
+        .collect();
 
     let (w_mm, h_mm) = (instance.grid.width() as f64 * tile, instance.grid.height() as f64 * tile);
     let start = &profile.start;
@@ -130,6 +135,7 @@ pub fn compile_with(
         agents,
         clearance,
         tight_uturns,
+        unread_stretches,
     })
 }
 

@@ -33,6 +33,7 @@ pub mod segment;
 pub mod show;
 pub mod tight_uturns;
 pub mod timing;
+pub mod unread;
 
 #[cfg(test)]
 mod tests;
@@ -46,3 +47,4 @@ pub use sample::{sample, Frame, Phase};
 pub use segment::Band;
 pub use show::{Show, SCHEMA};
 pub use tight_uturns::TightUturnWarning;
+pub use unread::{UnreadStretch, READ_DISTANCE_TILES};

@@ -5,8 +5,8 @@
 //! (bars) fixed to the path make the robot re-read the color; a U-turn color code appears at a
 //! reversal.
 
-use crate::geometry::AgentGeometry;
-use crate::primitive::{piece_at, Point};
+use crate::geometry::{AgentGeometry, VisitShape};
+use crate::primitive::{piece_at, Point, Primitive};
 use crate::profile::Profile;
 use crate::pwl::Keyframes;
 use crate::timing::AgentTiming;
@@ -175,33 +175,60 @@ fn head_keyframes(geometry: &AgentGeometry, p: &Keyframes, e: f64) -> Keyframes 
     Keyframes::from_points(xs.into_iter().map(|s| [s, h(s)])).compose(p)
 }
 
+/// A bar on an arc is turned to lie square to a row of line sensors this far ahead of a robot
+/// on the arc (the twin's assumed sensor offset, docs/twin.md).
+pub const ARC_BAR_ROW_MM: f64 = 8.0;
+
 /// The bars of one agent: in every tile visit at the tile-local distances
 /// `(2i + 1) / (2n) * tile_mm` from the entry edge (`n = bars.per_tile`), where that point is on a
-/// straight piece and at least `bars.clear_mm` from every sharp corner and U-turn point.
+/// straight piece, and on a turn tile's quarter arc in a run of two or more turns at `(2i + 1) /
+/// (2n)` of its length (so that a robot re-reads its speed on runs of turns too; a single turn
+/// between straight tiles has none, its neighbours' bars are near enough); never closer than `bars.clear_mm` to a sharp
+/// corner or a U-turn point. A bar lies across the path where it sits (on an arc, along the
+/// radius).
 pub fn bars(geometry: &AgentGeometry, profile: &Profile) -> Vec<Bar> {
     let n = profile.bars.per_tile;
     let tile = profile.display.tile_mm;
     let sharp: Vec<f64> = geometry.uturns.iter().chain(&geometry.corners).copied().collect();
-    let mut out = Vec::new();
-    for lines in &geometry.tile_lines {
+    // (arc length, how far the bar is turned from across the path)
+    let mut at_s: Vec<(f64, f64)> = Vec::new();
+    for (k, lines) in geometry.tile_lines.iter().enumerate() {
+        let is_arc = |k: Option<usize>| k.and_then(|k| geometry.shapes.get(k)) == Some(&VisitShape::Arc);
+        if is_arc(Some(k)) {
+            if !is_arc(k.checked_sub(1)) && !is_arc(Some(k + 1)) {
+                // A turn between two straight tiles: the bars before and after it suffice.
+                continue;
+            }
+            let Some(arc) = geometry.centres.get(k).and_then(|&c| piece_at(&geometry.path, c)) else { continue };
+            let (s0, len) = (arc.s0(), arc.s1() - arc.s0());
+            let Primitive::Arc { radius_mm, sweep_deg, .. } = *arc else { continue };
+            // Turned back by the angle the robot turns over the last ARC_BAR_ROW_MM, so that its
+            // row of line sensors meets the bar square.
+            let back_deg = -(ARC_BAR_ROW_MM / radius_mm).to_degrees() * sweep_deg.signum();
+            at_s.extend((0..n).map(|i| (s0 + (2 * i + 1) as f64 / (2 * n) as f64 * len, back_deg)));
+            continue;
+        }
         for i in 0..n {
             let u = (2 * i + 1) as f64 / (2 * n) as f64 * tile;
             let Some(l) = lines.iter().find(|l| l.u1_mm > l.u0_mm && l.u0_mm <= u && u <= l.u1_mm) else {
                 continue;
             };
-            let s = l.s0_mm + (u - l.u0_mm);
-            if sharp.iter().any(|c| (s - c).abs() < profile.bars.clear_mm) {
-                continue;
-            }
-            let Some(piece) = piece_at(&geometry.path, s) else { continue };
-            out.push(Bar {
-                s_mm: s,
-                at: piece.point_at(s),
-                angle_deg: crate::primitive::normalize_deg(piece.heading_deg_at(s) + 90.0),
-                width_mm: profile.bars.width_mm,
-                thickness_mm: profile.bars.thickness_mm,
-            });
+            at_s.push((l.s0_mm + (u - l.u0_mm), 0.0));
         }
+    }
+    let mut out = Vec::new();
+    for (s, turn_deg) in at_s {
+        if sharp.iter().any(|c| (s - c).abs() < profile.bars.clear_mm) {
+            continue;
+        }
+        let Some(piece) = piece_at(&geometry.path, s) else { continue };
+        out.push(Bar {
+            s_mm: s,
+            at: piece.point_at(s),
+            angle_deg: crate::primitive::normalize_deg(piece.heading_deg_at(s) + 90.0 + turn_deg),
+            width_mm: profile.bars.width_mm,
+            thickness_mm: profile.bars.thickness_mm,
+        });
     }
     out.sort_by(|a, b| a.s_mm.total_cmp(&b.s_mm));
     out

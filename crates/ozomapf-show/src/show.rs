@@ -7,6 +7,7 @@ use crate::primitive::{Point, Primitive};
 use crate::profile::{Profile, Rgb};
 use crate::segment::{Bar, SegmentKeyframes, UturnCode};
 use crate::tight_uturns::TightUturnWarning;
+use crate::unread::UnreadStretch;
 use ozomapf_core::{Cell, Semantics};
 use serde::{Deserialize, Serialize};
 
@@ -138,4 +139,8 @@ pub struct Show {
     /// Agents that turn back twice in a row (absent in shows written before it: none).
     #[serde(default)]
     pub tight_uturns: Vec<TightUturnWarning>,
+    /// Stretches of a path longer than a tile without a bar, where the robot reads no speed
+    /// (absent in shows written before it: none).
+    #[serde(default)]
+    pub unread_stretches: Vec<UnreadStretch>,
 }

@@ -51,11 +51,14 @@ fn missed_intersections_lose_the_line() {
 }
 
 #[test]
-fn missed_intersections_make_a_follower_collide() {
-    // On ordering (standard) a robot that never stops at a bar keeps its first speed and runs
-    // into the robot it follows.
+fn missed_intersections_on_ordering_are_incorrect_detections() {
+    // On ordering (standard) a robot that never reads a bar keeps its first speed; the first
+    // robot to fail loses its line within `contact_window_s` of a bar it drove over unread: an
+    // intersection missed, an incorrect detection in the paper's classes (the referee sees the
+    // robot drive over the bar without reading it). On rotation (above) the robots lose the line
+    // longer after their last bar: lost line.
     let noise = NoiseConfig::only(|n| n.intersection = IntersectionNoise { enabled: true, miss_p: 1.0 });
-    assert_all(classes("ordering", Semantics::Standard, &reflex_program(), &noise), FailureClass::Collision);
+    assert_all(classes("ordering", Semantics::Standard, &reflex_program(), &noise), FailureClass::IncorrectDetection);
 }
 
 #[test]

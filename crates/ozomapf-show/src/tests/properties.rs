@@ -57,8 +57,23 @@ fn check_invariants(show: &Show, paths: &[Vec<Cell>], profile: &Profile) {
             assert!(close(d, want), "{} at step {k}: {:?}", a.name, fa.p);
         }
         for b in &a.bars {
+            // On the path, across it.
             let piece = a.path.iter().find(|p| p.s0() <= b.s_mm && b.s_mm <= p.s1()).unwrap();
-            assert!(!piece.is_arc());
+            assert!(close_pt(piece.point_at(b.s_mm), b.at));
+            let turn = match *piece {
+                crate::Primitive::Arc { radius_mm, sweep_deg, .. } => {
+                    -(crate::segment::ARC_BAR_ROW_MM / radius_mm).to_degrees() * sweep_deg.signum()
+                }
+                _ => 0.0,
+            };
+            let want = crate::primitive::normalize_deg(piece.heading_deg_at(b.s_mm) + 90.0 + turn);
+            assert!(close(crate::primitive::normalize_deg(want - b.angle_deg), 0.0), "{want} vs {}", b.angle_deg);
+        }
+        // With three bars a tile no stretch goes unread (the U-turn tight cases aside, which
+        // random walks may have: a stretch across two U-turns).
+        let bars = &profile.bars;
+        if show.tight_uturns.is_empty() && bars.per_tile == 3 && bars.clear_mm <= 15.0 {
+            assert!(show.unread_stretches.is_empty(), "{:?}", show.unread_stretches);
         }
         for w in a.path.windows(2) {
             assert!(close(w[0].s1(), w[1].s0()));

@@ -144,6 +144,13 @@ pub fn prim_bbox(prim: &Primitive, half_mm: f64) -> Bbox {
     }
 }
 
+/// The bounding box of a bar ([`in_bar_sc`]'s rectangle), a hair larger for rounding.
+pub fn bar_bbox(at: Point, (s, c): (f64, f64), width_mm: f64, thickness_mm: f64) -> Bbox {
+    let hx = c.abs() * width_mm / 2.0 + s.abs() * thickness_mm / 2.0 + 1e-6;
+    let hy = s.abs() * width_mm / 2.0 + c.abs() * thickness_mm / 2.0 + 1e-6;
+    [at[0] - hx, at[1] - hy, at[0] + hx, at[1] + hy]
+}
+
 /// The bounding box of a disc.
 pub fn disc_bbox(at: Point, radius_mm: f64) -> Bbox {
     [at[0] - radius_mm, at[1] - radius_mm, at[0] + radius_mm, at[1] + radius_mm]
@@ -248,5 +255,28 @@ mod tests {
                 && (b[3] - 28.5).abs() < 1e-3,
             "{b:?}"
         );
+    }
+
+    #[test]
+    fn every_point_of_a_bar_lies_in_its_box() {
+        for k in 0..36 {
+            let angle = -180.0 + 10.0 * k as f64 + 3.0;
+            let sc = (angle as f64).to_radians().sin_cos();
+            let b = bar_bbox([5.0, -3.0], sc, 25.0, 5.0);
+            let mut inside = 0;
+            for i in 0..120 {
+                for j in 0..120 {
+                    let p = [5.0 - 15.0 + i as f64 * 0.25, -3.0 - 15.0 + j as f64 * 0.25];
+                    if in_bar_sc([5.0, -3.0], sc, 25.0, 5.0, p) {
+                        assert!(p[0] >= b[0] && p[1] >= b[1] && p[0] <= b[2] && p[1] <= b[3], "{angle}: {p:?} {b:?}");
+                        inside += 1;
+                    }
+                }
+            }
+            assert!(inside > 1000);
+        }
+        // Across a horizontal line (angle 90): 5 wide, 25 high.
+        let b = bar_bbox([0.0, 0.0], 90f64.to_radians().sin_cos(), 25.0, 5.0);
+        assert!((b[2] - b[0] - 5.0).abs() < 1e-3 && (b[3] - b[1] - 25.0).abs() < 1e-3, "{b:?}");
     }
 }

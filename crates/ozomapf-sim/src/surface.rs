@@ -149,8 +149,7 @@ impl<'a> ShowWorld<'a> {
                 });
             }
             for (i, b) in a.bars.iter().enumerate() {
-                let r = (b.width_mm.powi(2) + b.thickness_mm.powi(2)).sqrt() / 2.0;
-                let bbox = shapes::disc_bbox(b.at, r);
+                let bbox = shapes::bar_bbox(b.at, b.angle_deg.to_radians().sin_cos(), b.width_mm, b.thickness_mm);
                 w.add_agent(AgentItem {
                     agent: ai as u32,
                     kind: ItemKind::Bar,

@@ -260,8 +260,8 @@ mod tests {
     #[test]
     fn every_point_of_a_bar_lies_in_its_box() {
         for k in 0..36 {
-            let angle = -180.0 + 10.0 * k as f64 + 3.0;
-            let sc = (angle as f64).to_radians().sin_cos();
+            let angle: f64 = -180.0 + 10.0 * k as f64 + 3.0;
+            let sc = angle.to_radians().sin_cos();
             let b = bar_bbox([5.0, -3.0], sc, 25.0, 5.0);
             let mut inside = 0;
             for i in 0..120 {

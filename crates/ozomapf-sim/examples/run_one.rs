@@ -1,6 +1,6 @@
 //! Runs one show of a paper map and prints the outcome (a quick look while developing):
 //! `cargo run --release -p ozomapf-sim --example run_one -- snake standard [noise.toml|default|off] [seed]`
-//! (`RUN=i` the run index, `TRACE=file.json` writes the trace, `PLAN=1` prints the plan).
+//! (`RUN=i` the run index, `PRESET=manual` a display preset, `TRACE=file.json` writes the trace, `PLAN=1` prints the plan).
 
 use ozomapf_core::formats::builtin::builtin;
 use ozomapf_core::Semantics;
@@ -28,13 +28,20 @@ fn main() {
             println!("plan {i}: {}", p.iter().map(|c| format!("({},{})", c.x, c.y)).collect::<Vec<_>>().join(" "));
         }
     }
-    let show = compile(&instance, &plan, &Profile::default()).expect("show");
-    let program = reflex(&SpeedTable::default(), Some(Color::Red));
+    let profile = std::env::var("PRESET").map_or_else(|_| Profile::default(), |p| Profile::preset(&p).expect("preset"));
+    let show = compile(&instance, &plan, &profile).expect("show");
+    let program = reflex(&SpeedTable::default(), show.timeline.flash.as_ref().map(|_| Color::Red));
     let run_index = std::env::var("RUN").ok().and_then(|r| r.parse().ok()).unwrap_or(0);
     let opts = SimOptions { seed, run_index, record_trace: std::env::var("TRACE").is_ok(), ..SimOptions::default() };
     let r = simulate(&show, &program, &noise, &opts);
     println!("{} {}: {:?}", name, semantics, r.outcome);
     println!("uturns {:?} intersections {:?} sim {:.2} s", r.uturns, r.intersections, r.sim_time_s);
+    for (i, w) in r.watch.iter().enumerate() {
+        println!(
+            "  robot {i}: ahead of its segment {:.1} mm, behind {:.1} mm, recovered {}",
+            w.ahead_mm, w.behind_mm, w.recovered
+        );
+    }
     for (i, (p, a)) in r.final_poses.iter().zip(&show.agents).enumerate() {
         let t = show.display.tile_mm;
         let g = [(a.goal.x as f64 + 0.5) * t, (a.goal.y as f64 + 0.5) * t];

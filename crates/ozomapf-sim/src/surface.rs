@@ -63,13 +63,14 @@ enum MapItem {
     Perimeter,
 }
 
-/// Index cells per tile side: the items that may cover a point are looked up in its quarter tile.
-const INDEX_PER_TILE: usize = 4;
+/// Index cells per tile side: the items that may cover a point are looked up in its eighth of a
+/// tile (6.5 mm with 52 mm tiles: fewer items per cell than a quarter tile, about 5 % faster).
+const INDEX_PER_TILE: usize = 8;
 
 /// The display showing a show.
 pub struct ShowWorld<'a> {
     pub show: &'a Show,
-    /// The side of one cell of the index: a quarter tile ([`INDEX_PER_TILE`]).
+    /// The side of one cell of the index: an eighth of a tile ([`INDEX_PER_TILE`]).
     cell_mm: f64,
     cols: usize,
     rows: usize,

@@ -98,3 +98,18 @@ fn a_trace_records_every_robot_at_20_hz_and_serialises() {
     assert_eq!(v["outcome"]["status"], "success");
     assert!(v["trace"]["robots"][0]["samples"][10]["line"].as_str().unwrap().len() == 7);
 }
+
+#[test]
+fn the_robot_that_decided_a_run_is_named_not_one_that_recovered() {
+    // ordering m2u, seed 2, run 16 (issue 12): a2 loses its line for a moment after the start
+    // and recovers; a3's U-turn code is not executed, it ends 51 mm from its goal facing the
+    // wrong way: an incorrect detection of a3 (robot 2), not "a2 lost line at 0.01 s".
+    let show = paper_show("ordering", Semantics::M2u);
+    let opts = SimOptions { seed: 2, run_index: 16, ..SimOptions::default() };
+    let r = simulate(&show, &reflex_program(), &NoiseConfig::default_noise(), &opts);
+    let Outcome::Failure { class, robot, detail, .. } = &r.outcome else { panic!("{:?}", r.outcome) };
+    assert_eq!((*class, *robot), (ozomapf_sim::FailureClass::IncorrectDetection, 2), "{detail}");
+    assert!(detail.contains("faces") && detail.contains("from its goal"), "{detail}");
+    assert!(r.watch[1].recovered >= 1, "{:?}", r.watch);
+    assert_eq!(r.uturns[2], 0);
+}

@@ -9,17 +9,19 @@
 
 // ---- Statement blocks --------------------------------------------------------------------
 
-/// Unconfirmed: the block is named in the brief and in OzoBlockly's UI ("repeat forever"); its
-/// statement input is assumed to be [`DO`] like the standard Blockly loops.
+/// Confirmed (OzocodeGenerator `codeParts/funkcesCom.ozocode`): statement [`BRANCH`], never
+/// `DO` (Blockly drops a statement whose name the block does not have).
 pub const REPEAT_FOREVER: &str = "controls_repeat_forever";
-/// Standard Blockly; value [`TIMES`], statement [`DO`]. Not seen in an `.ozocode` file.
+/// Confirmed (OzoMorph `template_OnBoard`): value [`TIMES`], statement [`DO`].
 pub const REPEAT_EXT: &str = "controls_repeat_ext";
 /// Confirmed (OzoMorph): field [`MODE`] = [`MODE_WHILE`], value [`BOOL`], statement [`DO`].
 pub const WHILE_UNTIL: &str = "controls_whileUntil";
 /// Confirmed (OzoMorph): values `IF0`.., statements `DO0`.., `ELSE`; mutation `elseif`/`else`
 /// attributes as standard Blockly (the mutation itself is unconfirmed for OzoBlockly).
 pub const IF: &str = "controls_if";
-/// Unconfirmed field and input names: field [`INDEXED_COLOR`], statements [`DO`] and [`ELSE`].
+/// Field [`SURFACE_COLOR`], statements [`BRANCH`] and [`ELSE_BRANCH`], as other public files
+/// write it; not in the pinned files, so not in the facts table: ozomapf writes it only for a
+/// program built with [`crate::Statement::IfElseSurfaceColor`], never in its own programs.
 pub const IF_ELSE_SURFACE_COLOR: &str = "ozobot_if_else_surface_color";
 /// Confirmed (OzoMorph): value [`LF_SPEED_MMPS`].
 pub const SET_LF_SPEED: &str = "system_set_lf_speed";
@@ -52,13 +54,19 @@ pub const GET_SURFACE_COLOR: &str = "system_get_surface_color";
 pub const LOGIC_COMPARE: &str = "logic_compare";
 /// Confirmed (OzoMorph): field [`VAR`].
 pub const VARIABLES_GET: &str = "variables_get";
-/// Unconfirmed: no public file shows OzoBlockly's "there is way ..." test block; this is the
-/// most plausible name, with field [`DIRECTION`] taking the values of [`CHOOSE_WAY`].
+/// Not in any public file: ozomapf's old guess at OzoBlockly's "there is way .." test, with field
+/// [`DIRECTION`]. Still read and run (older ozomapf files have it), never written by ozomapf's
+/// own programs, and `ozomapf program check` reports it as an encoding outside the facts table.
 pub const IS_THERE_WAY: &str = "ozobot_is_there_way";
 
 // ---- Fields, inputs and field values -----------------------------------------------------
 
 pub const DO: &str = "DO";
+/// The statement of `controls_repeat_forever` and the first branch of
+/// `ozobot_if_else_surface_color`.
+pub const BRANCH: &str = "BRANCH";
+pub const ELSE_BRANCH: &str = "ELSE_BRANCH";
+pub const SURFACE_COLOR: &str = "SURFACE_COLOR";
 pub const ELSE: &str = "ELSE";
 pub const TIMES: &str = "TIMES";
 pub const MODE: &str = "MODE";

@@ -11,14 +11,20 @@
 //!     if color = red { lf speed 37 }                          Algorithm 3, lines 3-10,
 //!     else if color = black { lf speed 30 }                   inlined into Algorithm 2,
 //!     else if color = blue { lf speed 23 }                    lines 2-3
-//!     else { lf speed 21 }
-//!     if there is way straight { pick direction straight }    Algorithm 2, lines 4-5
-//!     else { stop motors }                                    Algorithm 2, lines 6-7
+//!     else { lf speed 21; stop motors }                       lines 6-7: no line colour
+//!     pick direction straight                                 Algorithm 2, lines 4-5
 //!     follow line to next intersection or line end           Algorithm 2, line 8
 //! }
 //! ```
 //!
-//! The colour is read once into a variable, as Algorithm 3 does, rather than once per test.
+//! Every block is one a pinned public file shows (`docs/programs.md`). The paper's "if there is
+//! way straight" test has no block any public file shows, so it is rebuilt from confirmed ones:
+//! "pick direction straight" is always given (where there is no way straight the firmware's
+//! line following ends at once, as at a line end), and "stop motors when there is no line under
+//! the robot" is the else-branch of the colour test: off the line the sensor reads the white
+//! surface, no colour of the table. A colour the table lacks (a misread) costs one stop, then
+//! line following goes on at the "otherwise" speed. The colour is read once into a variable, as
+//! Algorithm 3 does.
 
 use crate::color::Color;
 use crate::model::{Branch, ColorSource, CompareOp, Condition, Direction, ExitMode, LoopMode, Program, Statement};
@@ -36,7 +42,7 @@ pub const WAIT_POLL_10MS: f64 = 1.0;
 /// so all robots start together.
 pub fn reflex(speeds: &SpeedTable, wait_for_flash: Option<Color>) -> Program {
     let mut loop_body = speed_from_line_color(speeds);
-    loop_body.push(go_straight_or_stop());
+    loop_body.push(Statement::ChooseDirection { direction: Direction::Forward });
     loop_body.push(Statement::FollowLineToIntersection);
     with_start_wait(wait_for_flash, loop_body)
 }
@@ -44,8 +50,11 @@ pub fn reflex(speeds: &SpeedTable, wait_for_flash: Option<Color>) -> Program {
 /// The baseline the twin compares the reflex program against: the same loop at one fixed
 /// line-following speed, whatever the line colour.
 pub fn constant_speed(speed_mm_s: f64, wait_for_flash: Option<Color>) -> Program {
-    let loop_body =
-        vec![Statement::SetLineFollowSpeed { speed_mm_s }, go_straight_or_stop(), Statement::FollowLineToIntersection];
+    let loop_body = vec![
+        Statement::SetLineFollowSpeed { speed_mm_s },
+        Statement::ChooseDirection { direction: Direction::Forward },
+        Statement::FollowLineToIntersection,
+    ];
     with_start_wait(wait_for_flash, loop_body)
 }
 
@@ -58,12 +67,14 @@ fn with_start_wait(wait_for_flash: Option<Color>, loop_body: Vec<Statement>) -> 
     Program::new(body)
 }
 
-/// Algorithm 3 inlined: read the colour once, then set the speed the table gives it.
+/// Algorithm 3 inlined: read the colour once, then set the speed the table gives it; a colour
+/// outside the table (the white surface where there is no line) also stops the motors.
 fn speed_from_line_color(speeds: &SpeedTable) -> Vec<Statement> {
     let otherwise = vec![Statement::SetLineFollowSpeed { speed_mm_s: speeds.otherwise_mm_s }];
     if speeds.entries.is_empty() {
         return otherwise;
     }
+    let otherwise = vec![Statement::SetLineFollowSpeed { speed_mm_s: speeds.otherwise_mm_s }, Statement::StopMotors];
     let branches = speeds
         .entries
         .iter()
@@ -82,17 +93,6 @@ fn speed_from_line_color(speeds: &SpeedTable) -> Vec<Statement> {
     ]
 }
 
-/// Algorithm 2, lines 4-7: go straight at an intersection, stop where the line ends.
-fn go_straight_or_stop() -> Statement {
-    Statement::If {
-        branches: vec![Branch::new(
-            Condition::WayAvailable { direction: Direction::Forward },
-            vec![Statement::ChooseDirection { direction: Direction::Forward }],
-        )],
-        otherwise: Some(vec![Statement::StopMotors]),
-    }
-}
-
 /// "Loop until the surface colour is `color`": `while surface colour != color { wait 10 ms }`, the
 /// form of OzoMorph's start loop.
 pub fn wait_for_surface_color(color: Color) -> Statement {
@@ -103,9 +103,10 @@ pub fn wait_for_surface_color(color: Color) -> Statement {
     }
 }
 
-/// A delay of `t_s` seconds, rounded to the block's 10 ms unit.
-pub fn delay_s(t_s: f64) -> Statement {
-    Statement::Delay { delay_10ms: (t_s * 100.0).round() }
+/// A delay of `t_s` seconds, rounded to the block's 10 ms unit, as `system_delay` blocks of at
+/// most 127 units each (the editor's number range; 1.86 s is 127 + 59).
+pub fn delay_s(t_s: f64) -> Vec<Statement> {
+    crate::ozocode_write::split_delays(&[Statement::Delay { delay_10ms: (t_s * 100.0).round() }])
 }
 
 /// The speeds and padding waits that make every primitive action last the same time: the
@@ -203,8 +204,9 @@ impl SequenceBuilder {
     }
 
     /// Wait `t_s` seconds (rounded to 10 ms).
-    pub fn delay_s(self, t_s: f64) -> SequenceBuilder {
-        self.push(delay_s(t_s))
+    pub fn delay_s(mut self, t_s: f64) -> SequenceBuilder {
+        self.body.extend(delay_s(t_s));
+        self
     }
 
     pub fn stop_motors(self) -> SequenceBuilder {
@@ -234,8 +236,11 @@ mod tests {
         assert_eq!(body[0], Statement::StoreSurfaceColor { variable: COLOR_VARIABLE.into() });
         let Statement::If { branches, otherwise } = &body[1] else { panic!("no speed choice") };
         assert_eq!(branches.len(), 3);
-        assert_eq!(otherwise.as_deref(), Some(&[Statement::SetLineFollowSpeed { speed_mm_s: 21.0 }][..]));
-        assert_eq!(body[2], go_straight_or_stop());
+        assert_eq!(
+            otherwise.as_deref(),
+            Some(&[Statement::SetLineFollowSpeed { speed_mm_s: 21.0 }, Statement::StopMotors][..])
+        );
+        assert_eq!(body[2], Statement::ChooseDirection { direction: Direction::Forward });
         assert_eq!(body[3], Statement::FollowLineToIntersection);
     }
 
@@ -256,9 +261,11 @@ mod tests {
 
     #[test]
     fn delays_round_to_the_10_ms_unit() {
-        assert_eq!(delay_s(0.85), Statement::Delay { delay_10ms: 85.0 });
-        assert_eq!(delay_s(1.86), Statement::Delay { delay_10ms: 186.0 });
-        assert_eq!(delay_s(0.004), Statement::Delay { delay_10ms: 0.0 });
+        let d = |delay_10ms| Statement::Delay { delay_10ms };
+        assert_eq!(delay_s(0.85), vec![d(85.0)]);
+        assert_eq!(delay_s(1.86), vec![d(127.0), d(59.0)]);
+        assert_eq!(delay_s(3.0), vec![d(127.0), d(127.0), d(46.0)]);
+        assert_eq!(delay_s(0.004), vec![d(0.0)]);
     }
 
     #[test]
@@ -274,7 +281,8 @@ mod tests {
                 Statement::Delay { delay_10ms: 5.0 },
                 Statement::Rotate { angle_deg: 90.0, speed_mm_s: 15.0 },
                 Statement::Delay { delay_10ms: 85.0 },
-                Statement::Delay { delay_10ms: 186.0 },
+                Statement::Delay { delay_10ms: 127.0 },
+                Statement::Delay { delay_10ms: 59.0 },
             ]
         );
     }

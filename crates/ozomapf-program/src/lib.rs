@@ -42,8 +42,9 @@
 
 pub mod blocks;
 pub mod builders;
-mod bytecode;
+pub mod check;
 pub mod color;
+pub mod encodings;
 pub mod interpreter;
 pub mod model;
 pub mod ozocode_read;
@@ -51,13 +52,22 @@ pub mod ozocode_write;
 pub mod primitives;
 pub mod python_write;
 pub mod speed_table;
+pub mod vm;
+pub mod workspace;
+pub mod workspace_read;
+pub mod workspace_write;
 
 pub use builders::{constant_speed, reflex, wait_for_surface_color, PrimitiveTiming, SequenceBuilder};
+pub use check::{check_ozocode, Finding};
 pub use color::Color;
-pub use interpreter::{Action, Interpreter, InterpreterError, Robot, MAX_INSTANT_BLOCKS_PER_STEP};
+pub use interpreter::{Action, Interpreter, InterpreterError, Robot, MAX_CALL_DEPTH, MAX_INSTANT_BLOCKS_PER_STEP};
 pub use model::{Branch, ColorSource, CompareOp, Condition, Direction, ExitMode, LoopMode, Program, Statement};
 pub use ozocode_read::{read_ozocode, ReadError, ReadErrorKind};
 pub use ozocode_write::write_ozocode;
 pub use primitives::{primitive_programs, AgentProgram, PrimitiveProfile, StartSignal};
 pub use python_write::{write_python, PythonOptions};
 pub use speed_table::SpeedTable;
+pub use vm::{compile, BlockRef, CompileError, Event};
+pub use workspace::Workspace;
+pub use workspace_read::read_workspace;
+pub use workspace_write::write_workspace;

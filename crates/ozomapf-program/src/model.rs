@@ -12,17 +12,32 @@
 //! into text, and the [`crate::interpreter`] runs it.
 
 use crate::color::Color;
+use crate::workspace::Workspace;
 
-/// A robot program: the blocks of one top-level stack, run top to bottom.
+/// A robot program: the blocks of one top-level stack, run top to bottom; or, for a file read
+/// from elsewhere that is more than this model (procedures, math, LEDs, ..), the whole
+/// [`Workspace`] in `foreign` (then `body` is empty), which the interpreter and the writer use
+/// as it is.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Program {
     pub body: Vec<Statement>,
+    pub foreign: Option<Box<Workspace>>,
 }
 
 impl Program {
     /// A program of these statements.
     pub fn new(body: Vec<Statement>) -> Program {
-        Program { body }
+        Program { body, foreign: None }
+    }
+
+    /// A program that is a whole workspace read from a file.
+    pub fn from_workspace(ws: Workspace) -> Program {
+        Program { body: Vec::new(), foreign: Some(Box::new(ws)) }
+    }
+
+    /// Whether this is a whole workspace beyond the statement model (see [`Program::foreign`]).
+    pub fn is_foreign(&self) -> bool {
+        self.foreign.is_some()
     }
 
     /// The names of the colour variables the program stores into, in order of first use: the

@@ -63,6 +63,9 @@ pub enum ReadErrorKind {
     MultipleStacks,
     /// Inputs nested deeper than [`MAX_NESTING`].
     TooDeep,
+    /// A block the twin cannot run (unknown, or hardware it does not model), or a block whose
+    /// contents make no sense (an empty input, an undefined procedure, ..).
+    CannotRun { block_type: String, message: String },
 }
 
 impl fmt::Display for ReadErrorKind {
@@ -93,12 +96,44 @@ impl fmt::Display for ReadErrorKind {
             ReadErrorKind::Disabled { block_type } => write!(f, "block `{block_type}` is disabled"),
             ReadErrorKind::MultipleStacks => write!(f, "more than one top-level block stack"),
             ReadErrorKind::TooDeep => write!(f, "inputs nested deeper than {MAX_NESTING} levels"),
+            ReadErrorKind::CannotRun { block_type, message } => write!(f, "block `{block_type}`: {message}"),
         }
     }
 }
 
 /// Reads an `.ozocode` file. An `<xml>` without blocks is the empty program.
+///
+/// A file of one stack of the statement model ([`crate::model`], what ozomapf writes) gives that
+/// [`Program`]; any other file the twin can run (procedures, math, LEDs, several stacks, ..) gives
+/// a [`Program::from_workspace`]. A file the twin cannot run is refused with the first block
+/// that stops it ([`ReadErrorKind::CannotRun`]), by line and column.
 pub fn read_ozocode(text: &str) -> Result<Program, ReadError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    match read_statement_model(text) {
+        Ok(program) => Ok(program),
+        Err(e) if matches!(e.kind, ReadErrorKind::Xml(_) | ReadErrorKind::NotBlockly { .. }) => Err(e),
+        Err(_) => {
+            let ws = crate::workspace_read::read_workspace(text)?;
+            match crate::vm::compile(&ws) {
+                Ok(_) => Ok(Program::from_workspace(ws)),
+                Err(errors) => {
+                    let first = &errors[0];
+                    Err(ReadError {
+                        line: first.line,
+                        column: first.column,
+                        kind: ReadErrorKind::CannotRun {
+                            block_type: first.block_type.clone(),
+                            message: first.message.clone(),
+                        },
+                    })
+                }
+            }
+        }
+    }
+}
+
+/// Reads a file of one stack of the statement model.
+fn read_statement_model(text: &str) -> Result<Program, ReadError> {
     let options = ParsingOptions { allow_dtd: false, ..ParsingOptions::default() };
     let doc = Document::parse_with_options(text, options).map_err(|e| {
         let pos = e.pos();
@@ -391,9 +426,13 @@ impl<'a, 'i> Reader<'a, 'i> {
     }
 
     fn color_field(&self, parts: &Parts<'a, 'i>) -> Result<Color, ReadError> {
-        let (node, text) = self.field_text(parts, b::INDEXED_COLOR)?;
+        self.color_field_named(parts, b::INDEXED_COLOR)
+    }
+
+    fn color_field_named(&self, parts: &Parts<'a, 'i>, name: &'static str) -> Result<Color, ReadError> {
+        let (node, text) = self.field_text(parts, name)?;
         Color::from_indexed_color(&text)
-            .ok_or_else(|| self.bad_value(parts, node, b::INDEXED_COLOR, &text, "one of the eight surface colours"))
+            .ok_or_else(|| self.bad_value(parts, node, name, &text, "one of the eight surface colours"))
     }
 
     /// The variable named by a `VAR` field: its text, or the declared name of its `id`.
@@ -435,8 +474,8 @@ impl<'a, 'i> Reader<'a, 'i> {
     }
 
     fn repeat_forever(&self, parts: &Parts<'a, 'i>, depth: usize) -> Result<Statement, ReadError> {
-        self.expect_only(parts, &[], &[], &[b::DO])?;
-        Ok(Statement::RepeatForever { body: self.body(parts, b::DO, depth)? })
+        self.expect_only(parts, &[], &[], &[b::BRANCH])?;
+        Ok(Statement::RepeatForever { body: self.body(parts, b::BRANCH, depth)? })
     }
 
     fn repeat(&self, parts: &Parts<'a, 'i>, depth: usize) -> Result<Statement, ReadError> {
@@ -462,10 +501,10 @@ impl<'a, 'i> Reader<'a, 'i> {
     }
 
     fn if_else_surface_color(&self, parts: &Parts<'a, 'i>, depth: usize) -> Result<Statement, ReadError> {
-        self.expect_only(parts, &[b::INDEXED_COLOR], &[], &[b::DO, b::ELSE])?;
-        let color = self.color_field(parts)?;
-        let then = self.body(parts, b::DO, depth)?;
-        let otherwise = self.body(parts, b::ELSE, depth)?;
+        self.expect_only(parts, &[b::SURFACE_COLOR], &[], &[b::BRANCH, b::ELSE_BRANCH])?;
+        let color = self.color_field_named(parts, b::SURFACE_COLOR)?;
+        let then = self.body(parts, b::BRANCH, depth)?;
+        let otherwise = self.body(parts, b::ELSE_BRANCH, depth)?;
         Ok(Statement::IfElseSurfaceColor { color, then, otherwise })
     }
 

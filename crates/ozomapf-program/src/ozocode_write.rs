@@ -17,7 +17,16 @@ use crate::model::{ColorSource, CompareOp, Condition, LoopMode, Program, Stateme
 ///
 /// An [`Statement::If`] with no branch has no Blockly form (every `controls_if` has `IF0`); it is
 /// written as a `controls_if` without inputs, which [`crate::read_ozocode`] refuses.
+///
+/// A delay longer than [`MAX_NUMBER`] units (1.27 s) is written as several `system_delay`
+/// blocks of at most 127 units each, as public files build long waits: the editor limits the
+/// numbers typed into it to -128..127. A [`Program::foreign`] workspace is written as it is.
 pub fn write_ozocode(program: &Program) -> String {
+    if let Some(ws) = &program.foreign {
+        return crate::workspace_write::write_workspace(ws);
+    }
+    let program = Program::new(split_delays(&program.body));
+    let program = &program;
     let variables = program.variables();
     let mut w = Writer { out: String::new(), next_block_id: 1, variables: &variables };
     w.out.push_str("<xml xmlns=\"");
@@ -73,7 +82,7 @@ impl Writer<'_> {
 
     fn statement_contents(&mut self, statement: &Statement) {
         match statement {
-            Statement::RepeatForever { body } => self.statement_input(b::DO, body),
+            Statement::RepeatForever { body } => self.statement_input(b::BRANCH, body),
             Statement::Repeat { times, body } => {
                 self.number_input(b::TIMES, f64::from(*times));
                 self.statement_input(b::DO, body);
@@ -108,9 +117,9 @@ impl Writer<'_> {
                 }
             }
             Statement::IfElseSurfaceColor { color, then, otherwise } => {
-                self.field(b::INDEXED_COLOR, color.indexed_color());
-                self.statement_input(b::DO, then);
-                self.statement_input(b::ELSE, otherwise);
+                self.field(b::SURFACE_COLOR, color.indexed_color());
+                self.statement_input(b::BRANCH, then);
+                self.statement_input(b::ELSE_BRANCH, otherwise);
             }
             Statement::SetLineFollowSpeed { speed_mm_s } => self.number_input(b::LF_SPEED_MMPS, *speed_mm_s),
             Statement::FollowLineToIntersection | Statement::StopMotors => {}
@@ -226,6 +235,56 @@ fn statement_type(statement: &Statement) -> &'static str {
     }
 }
 
+/// The largest number the editor accepts in a number block (it adjusts larger ones); the smallest
+/// is [`MIN_NUMBER`].
+pub const MAX_NUMBER: f64 = 127.0;
+/// The smallest number the editor accepts in a number block.
+pub const MIN_NUMBER: f64 = -128.0;
+
+/// The most `system_delay` blocks one long delay becomes (81 s); the last holds the rest, out of
+/// the editor's range if the delay is longer (`ozomapf program check` reports it).
+pub const MAX_DELAY_BLOCKS: usize = 64;
+
+/// The statements with every delay longer than [`MAX_NUMBER`] units split into several.
+pub fn split_delays(body: &[Statement]) -> Vec<Statement> {
+    let mut out = Vec::with_capacity(body.len());
+    for s in body {
+        match s {
+            Statement::Delay { delay_10ms } if *delay_10ms > MAX_NUMBER => {
+                let mut left = *delay_10ms;
+                let mut blocks = 1;
+                while left > MAX_NUMBER && blocks < MAX_DELAY_BLOCKS {
+                    blocks += 1;
+                    out.push(Statement::Delay { delay_10ms: MAX_NUMBER });
+                    left -= MAX_NUMBER;
+                }
+                out.push(Statement::Delay { delay_10ms: left });
+            }
+            Statement::RepeatForever { body } => out.push(Statement::RepeatForever { body: split_delays(body) }),
+            Statement::Repeat { times, body } => {
+                out.push(Statement::Repeat { times: *times, body: split_delays(body) })
+            }
+            Statement::While { mode, condition, body } => {
+                out.push(Statement::While { mode: *mode, condition: condition.clone(), body: split_delays(body) })
+            }
+            Statement::If { branches, otherwise } => out.push(Statement::If {
+                branches: branches
+                    .iter()
+                    .map(|br| crate::model::Branch::new(br.condition.clone(), split_delays(&br.body)))
+                    .collect(),
+                otherwise: otherwise.as_deref().map(split_delays),
+            }),
+            Statement::IfElseSurfaceColor { color, then, otherwise } => out.push(Statement::IfElseSurfaceColor {
+                color: *color,
+                then: split_delays(then),
+                otherwise: split_delays(otherwise),
+            }),
+            other => out.push(other.clone()),
+        }
+    }
+    out
+}
+
 /// A `math_number` value as Blockly writes it: `37`, `-90`, `0.5` (Rust's shortest form that
 /// reads back to the same `f64`).
 pub fn format_number(value: f64) -> String {
@@ -234,7 +293,7 @@ pub fn format_number(value: f64) -> String {
 
 /// XML text and attribute escaping; carriage returns and tabs as character references so that
 /// XML's line-end normalisation does not change a variable name.
-fn escape(text: &str) -> String {
+pub(crate) fn escape(text: &str) -> String {
     let mut out = String::with_capacity(text.len());
     for c in text.chars() {
         match c {

@@ -60,20 +60,25 @@ fn steps(interpreter: &mut Interpreter, robot: &mut MockRobot, n: usize) -> Vec<
 #[test]
 fn reflex_sets_the_speed_of_each_line_colour_and_goes_straight() {
     let program = reflex(&SpeedTable::default(), None);
-    let mut robot = MockRobot::with_colors(&[Color::Red, Color::Black, Color::Blue, Color::Green, Color::White]);
+    let mut robot = MockRobot::with_colors(&[Color::Red, Color::Black, Color::Blue, Color::Green, Color::Red]);
     let mut interpreter = Interpreter::new(&program);
-    let actions = steps(&mut interpreter, &mut robot, 5);
-    assert_eq!(actions, vec![Action::FollowLineToIntersection; 5]);
-    assert_eq!(robot.speeds, vec![37.0, 30.0, 23.0, 21.0, 21.0]);
-    assert_eq!(robot.directions, vec![Direction::Forward; 5]);
+    let actions = steps(&mut interpreter, &mut robot, 6);
+    let follow = Action::FollowLineToIntersection;
+    // Green is no colour of the table: the else-branch sets 21 mm/s and stops once.
+    assert_eq!(
+        actions,
+        vec![follow.clone(), follow.clone(), follow.clone(), Action::StopMotors, follow.clone(), follow]
+    );
+    assert_eq!(robot.speeds, vec![37.0, 30.0, 23.0, 21.0, 37.0]);
+    assert_eq!(robot.directions, vec![Direction::Forward; 5], "pick direction straight at every intersection");
     assert_eq!(robot.color_reads, 5, "Algorithm 3 reads the colour once per intersection");
 }
 
 #[test]
-fn reflex_stops_where_the_line_ends_and_goes_on_when_it_comes_back() {
+fn reflex_stops_where_there_is_no_line_and_goes_on_when_it_comes_back() {
     let program = reflex(&SpeedTable::default(), None);
-    let mut robot = MockRobot::with_colors(&[Color::Black]);
-    robot.straight = [true, false, true].into_iter().collect();
+    // Off the line the colour sensor sees the white surface.
+    let mut robot = MockRobot::with_colors(&[Color::Black, Color::White, Color::Black]);
     let mut interpreter = Interpreter::new(&program);
     let actions = steps(&mut interpreter, &mut robot, 4);
     assert_eq!(
@@ -85,8 +90,29 @@ fn reflex_stops_where_the_line_ends_and_goes_on_when_it_comes_back() {
             Action::FollowLineToIntersection,
         ]
     );
-    assert_eq!(robot.directions, vec![Direction::Forward, Direction::Forward]);
-    assert_eq!(robot.speeds, vec![30.0, 30.0, 30.0]);
+    assert_eq!(robot.directions, vec![Direction::Forward; 3]);
+    assert_eq!(robot.speeds, vec![30.0, 21.0, 30.0]);
+}
+
+#[test]
+fn the_reflex_program_asks_for_no_way_test() {
+    struct NoWays;
+    impl Robot for NoWays {
+        fn surface_color(&mut self) -> Color {
+            Color::Red
+        }
+        fn way_available(&mut self, _: Direction) -> bool {
+            panic!("the reflex program uses no way test (no public file shows its block)")
+        }
+        fn set_line_follow_speed(&mut self, _: f64) {}
+        fn choose_direction(&mut self, _: Direction) {}
+    }
+    let mut interpreter = Interpreter::new(&reflex(&SpeedTable::default(), Some(Color::Red)));
+    for _ in 0..5 {
+        assert_eq!(interpreter.step(&mut NoWays), Action::FollowLineToIntersection);
+    }
+    let block = interpreter.last_block().expect("the action's block");
+    assert_eq!(block.kind, "ozobot_go_to_next_intersection");
 }
 
 #[test]
@@ -165,9 +191,10 @@ fn motion_blocks_become_actions_with_their_parameters() {
         vec![
             Action::Move { distance_mm: 50.0, speed_mm_s: 127.0 },
             Action::Rotate { angle_deg: -90.0, speed_mm_s: 15.0 },
-            Action::Delay { t_s: 1.86 },
+            // 186 units are written as two blocks within the editor's range, 127 + 59.
+            Action::Delay { t_s: 1.27 },
+            Action::Delay { t_s: 0.59 },
             Action::StopMotors,
-            Action::Finished,
             Action::Finished,
         ]
     );

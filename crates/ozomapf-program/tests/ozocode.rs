@@ -164,20 +164,42 @@ fn a_variable_named_only_by_its_id_takes_the_declared_name() {
     assert_eq!(read_ozocode(text).unwrap().body, vec![Statement::StoreSurfaceColor { variable: "c".into() }]);
 }
 
-#[test]
-fn a_block_outside_the_model_is_named_with_its_line() {
-    let text = "<xml xmlns=\"http://www.w3.org/1999/xhtml\">\n<block type=\"ozobot_go_to_next_intersection\">\n<next>\n  <block type=\"procedures_callnoreturn\"><mutation name=\"executeActions\"></mutation></block>\n</next>\n</block>\n</xml>";
-    let error = read_ozocode(text).unwrap_err();
-    assert_eq!(error.kind, ReadErrorKind::UnknownBlock { block_type: "procedures_callnoreturn".into() });
-    assert_eq!((error.line, error.column), (4, 3));
-    let message = error.to_string();
-    assert!(message.contains("procedures_callnoreturn") && message.starts_with("line 4, column 3"), "{message}");
+fn cannot_run(text: &str) -> (String, String) {
+    match kind_of(text) {
+        ReadErrorKind::CannotRun { block_type, message } => (block_type, message),
+        other => panic!("refused for another reason: {other}"),
+    }
 }
 
 #[test]
-fn an_unknown_value_block_is_named_too() {
-    let text = r#"<xml><block type="system_delay"><value name="TIME_DELAY"><block type="math_arithmetic"><field name="OP">MULTIPLY</field></block></value></block></xml>"#;
-    assert_eq!(kind_of(text), ReadErrorKind::UnknownBlock { block_type: "math_arithmetic".into() });
+fn a_block_the_twin_does_not_model_is_named_with_its_line() {
+    let text = "<xml xmlns=\"http://www.w3.org/1999/xhtml\">\n<block type=\"ozobot_go_to_next_intersection\">\n<next>\n  <block type=\"ozobot_evo_ircomm_start_message\"></block>\n</next>\n</block>\n</xml>";
+    let error = read_ozocode(text).unwrap_err();
+    assert_eq!((error.line, error.column), (4, 3));
+    let message = error.to_string();
+    assert!(
+        message.starts_with("line 4, column 3: block `ozobot_evo_ircomm_start_message`: needs IR messages"),
+        "{message}"
+    );
+}
+
+#[test]
+fn an_unmodelled_value_block_is_named_too() {
+    let text = r#"<xml><block type="system_delay"><value name="TIME_DELAY"><block type="ozobot_evo_read_proximity_sensor"><field name="REGISTER">LF</field></block></value></block></xml>"#;
+    let (block, message) = cannot_run(text);
+    assert_eq!(block, "ozobot_evo_read_proximity_sensor");
+    assert!(message.contains("proximity sensors"), "{message}");
+}
+
+#[test]
+fn a_file_beyond_the_statement_model_is_read_whole() {
+    let text = r#"<xml><block type="procedures_defnoreturn" x="0" y="0"><field name="NAME">go</field><statement name="STACK"><block type="ozobot_go_to_next_intersection"/></statement></block><block type="procedures_callnoreturn"><mutation name="go"></mutation></block></xml>"#;
+    let program = read_ozocode(text).unwrap();
+    assert!(program.is_foreign() && program.body.is_empty());
+    let ws = program.foreign.as_deref().unwrap();
+    assert_eq!(ws.stacks.len(), 2);
+    // Reading what is written gives the same program.
+    assert_eq!(read_ozocode(&write_ozocode(&program)), Ok(program.clone()));
 }
 
 #[test]
@@ -195,28 +217,14 @@ fn malformed_and_foreign_files_are_refused() {
 
 #[test]
 fn structural_problems_are_refused() {
-    let stop = "<block type=\"ozobot_stopMotors\"/>";
-    assert_eq!(kind_of(&format!("<xml>{stop}{stop}</xml>")), ReadErrorKind::MultipleStacks);
     assert_eq!(kind_of("<xml><block/></xml>"), ReadErrorKind::MissingType);
     assert_eq!(
         kind_of("<xml><block type=\"ozobot_stopMotors\" disabled=\"true\"/></xml>"),
         ReadErrorKind::Disabled { block_type: "ozobot_stopMotors".into() }
     );
     assert_eq!(
-        kind_of("<xml><block type=\"ozobot_stopMotors\"><field name=\"SPEED\">1</field></block></xml>"),
-        ReadErrorKind::UnexpectedInput { block_type: "ozobot_stopMotors".into(), input: "SPEED".into() }
-    );
-    assert_eq!(
-        kind_of("<xml><block type=\"system_set_lf_speed\"></block></xml>"),
-        ReadErrorKind::MissingInput { block_type: "system_set_lf_speed".into(), input: "LF_SPEED_MMPS".into() }
-    );
-    assert_eq!(
-        kind_of("<xml><block type=\"math_number\"><field name=\"NUM\">1</field></block></xml>"),
-        ReadErrorKind::WrongBlock { block_type: "math_number".into(), expected: "a statement block" }
-    );
-    assert_eq!(
-        kind_of("<xml><block type=\"system_set_lf_speed\"><value name=\"LF_SPEED_MMPS\"><block type=\"system_get_surface_color\"/></value></block></xml>"),
-        ReadErrorKind::WrongBlock { block_type: "system_get_surface_color".into(), expected: "a number (math_number)" }
+        cannot_run("<xml><block type=\"system_set_lf_speed\"></block></xml>"),
+        ("system_set_lf_speed".into(), "value input `LF_SPEED_MMPS` is empty".into())
     );
     let twice = "<xml><block type=\"ozobot_choose_way_at_intersection\"><field name=\"DIRECTION\">DIRECTION_LEFT</field><field name=\"DIRECTION\">DIRECTION_LEFT</field></block></xml>";
     assert_eq!(
@@ -224,6 +232,16 @@ fn structural_problems_are_refused() {
         ReadErrorKind::DuplicateInput {
             block_type: "ozobot_choose_way_at_intersection".into(),
             input: "DIRECTION".into()
+        }
+    );
+    let unknown = "<xml>\n<block type=\"ozobot_fly\"><icons/></block></xml>";
+    let error = read_ozocode(unknown).unwrap_err();
+    assert_eq!(error.line, 2);
+    assert_eq!(
+        error.kind,
+        ReadErrorKind::CannotRun {
+            block_type: "ozobot_fly".into(),
+            message: "unknown block: the twin cannot run it".into()
         }
     );
 }
@@ -234,43 +252,28 @@ fn bad_field_values_are_refused() {
         format!("<xml><block type=\"system_delay\"><value name=\"TIME_DELAY\"><block type=\"math_number\"><field name=\"NUM\">{n}</field></block></value></block></xml>")
     };
     for bad in ["NaN", "inf", "-infinity", "", "1e999", "ten"] {
-        assert!(matches!(kind_of(&number(bad)), ReadErrorKind::BadValue { .. }), "{bad} accepted");
+        assert_eq!(cannot_run(&number(bad)).0, "math_number", "{bad} accepted");
     }
     assert!(read_ozocode(&number(" 2.5 ")).is_ok());
     let direction = "<xml><block type=\"ozobot_choose_way_at_intersection\"><field name=\"DIRECTION\">DIRECTION_UP</field></block></xml>";
-    assert!(matches!(kind_of(direction), ReadErrorKind::BadValue { .. }));
-    let repeat = "<xml><block type=\"controls_repeat_ext\"><value name=\"TIMES\"><block type=\"math_number\"><field name=\"NUM\">2.5</field></block></value></block></xml>";
-    assert!(matches!(kind_of(repeat), ReadErrorKind::BadValue { .. }));
-    let op = "<xml><block type=\"controls_whileUntil\"><field name=\"MODE\">WHILE</field><value name=\"BOOL\"><block type=\"logic_compare\"><field name=\"OP\">LT</field><value name=\"A\"><block type=\"system_get_surface_color\"/></value><value name=\"B\"><block type=\"ozobot_color_type\"><field name=\"INDEXED_COLOR\">#ff0000</field></block></value></block></value></block></xml>";
-    assert!(matches!(kind_of(op), ReadErrorKind::BadValue { .. }));
-    let color = op.replace("LT", "EQ").replace("#ff0000", "#123456");
-    assert!(matches!(kind_of(&color), ReadErrorKind::BadValue { .. }));
-    let exit = "<xml><block type=\"system_exit\"><field name=\"EXIT_MODE\">EXIT_SLEEP</field></block></xml>";
-    assert!(matches!(kind_of(exit), ReadErrorKind::BadValue { .. }));
+    assert_eq!(cannot_run(direction).1, "field `DIRECTION` is not a direction");
+    let op = "<xml><block type=\"controls_whileUntil\"><field name=\"MODE\">WHILE</field><value name=\"BOOL\"><block type=\"logic_compare\"><field name=\"OP\">LIKE</field><value name=\"A\"><block type=\"system_get_surface_color\"/></value><value name=\"B\"><block type=\"ozobot_color_type\"><field name=\"INDEXED_COLOR\">#ff0000</field></block></value></block></value></block></xml>";
+    assert_eq!(cannot_run(op).0, "logic_compare");
+    let color = op.replace("LIKE", "EQ").replace("#ff0000", "#123456");
+    assert_eq!(cannot_run(&color).0, "ozobot_color_type");
 }
 
 #[test]
 fn an_if_mutation_must_match_its_inputs() {
-    let way = "<block type=\"ozobot_is_there_way\"><field name=\"DIRECTION\">DIRECTION_LEFT</field></block>";
+    let way = "<block type=\"logic_boolean\"><field name=\"BOOL\">TRUE</field></block>";
     let missing_branch = format!(
         "<xml><block type=\"controls_if\"><mutation elseif=\"1\"/><value name=\"IF0\">{way}</value></block></xml>"
     );
-    assert_eq!(
-        kind_of(&missing_branch),
-        ReadErrorKind::MissingInput { block_type: "controls_if".into(), input: "IF1".into() }
-    );
-    let stray = format!("<xml><block type=\"controls_if\"><value name=\"IF0\">{way}</value><value name=\"IF1\">{way}</value></block></xml>");
-    assert_eq!(
-        kind_of(&stray),
-        ReadErrorKind::UnexpectedInput { block_type: "controls_if".into(), input: "IF1".into() }
-    );
+    assert_eq!(cannot_run(&missing_branch).0, "controls_if");
     let huge = format!("<xml><block type=\"controls_if\"><mutation elseif=\"99999999999\"/><value name=\"IF0\">{way}</value></block></xml>");
-    assert!(matches!(kind_of(&huge), ReadErrorKind::MissingInput { .. } | ReadErrorKind::BadValue { .. }));
+    assert!(cannot_run(&huge).1.contains("mutation `elseif`"));
     let no_condition = "<xml><block type=\"controls_if\"></block></xml>";
-    assert_eq!(
-        kind_of(no_condition),
-        ReadErrorKind::MissingInput { block_type: "controls_if".into(), input: "IF0".into() }
-    );
+    assert_eq!(cannot_run(no_condition), ("controls_if".into(), "value input `IF0` is empty".into()));
 }
 
 #[test]
@@ -311,13 +314,4 @@ fn reading_at_the_nesting_limit_fits_a_one_mib_thread_stack_even_unoptimised() {
         .spawn(move || read_ozocode(&text).map(|p| p.body.len()))
         .expect("thread");
     assert_eq!(handle.join().expect("no stack overflow"), Ok(1));
-}
-
-#[test]
-fn an_unknown_block_is_named_whatever_its_children() {
-    let text =
-        "<xml>\n<block type=\"ozobot_evo_LED_colour_parametric_full\"><icons/><value name=\"LIGHTS\"/></block></xml>";
-    let error = read_ozocode(text).unwrap_err();
-    assert_eq!(error.kind, ReadErrorKind::UnknownBlock { block_type: "ozobot_evo_LED_colour_parametric_full".into() });
-    assert_eq!(error.line, 2);
 }

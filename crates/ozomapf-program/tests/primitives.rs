@@ -58,8 +58,15 @@ fn replay(
     let mut it = Interpreter::new(program);
     let mut t = 0.0;
     let mut poses = Vec::new();
-    // The start signal: the first action (a countdown delay) or none (the flash is already red).
-    let mut started_at = None;
+    let rounded = |x: f64| (x * 100.0).round() / 100.0;
+    // A wait longer than 1.27 s is several delay blocks: the delays of one action are summed
+    // until its padding (or wait, or countdown) is complete.
+    let mut countdown = match p.start {
+        StartSignal::Countdown { countdown_s } => Some(rounded(countdown_s)),
+        _ => None,
+    };
+    let mut owed: Option<f64> = countdown;
+    let mut started_at = if countdown.is_some() { None } else { Some(0.0) };
     loop {
         let action = it.step(&mut robot);
         match action {
@@ -68,26 +75,30 @@ fn replay(
                 assert_eq!(robot.lf_speed_mm_s, p.timing.move_speed_mm_s);
                 robot.cell = robot.cell.step(robot.heading);
                 t += p.tile_mm / robot.lf_speed_mm_s;
+                owed = Some(rounded(p.timing.move_wait_s));
             }
             Action::Rotate { angle_deg, speed_mm_s } => {
                 assert_eq!(angle_deg.abs(), 90.0);
                 robot.heading = if angle_deg > 0.0 { turn_left(robot.heading) } else { turn_right(robot.heading) };
                 t += (angle_deg.abs() / 360.0) * PI * p.wheel_track_mm / speed_mm_s;
+                owed = Some(rounded(p.timing.rotate_wait_s));
             }
             Action::Delay { t_s } => {
                 t += t_s;
-                if started_at.is_none() {
-                    if let StartSignal::Countdown { .. } = p.start {
+                let rest = owed.get_or_insert(rounded(p.timing.wait_s));
+                *rest -= t_s;
+                if *rest <= 1e-9 {
+                    owed = None;
+                    if countdown.take().is_some() {
                         started_at = Some(t);
-                        continue;
+                    } else {
+                        poses.push((t, robot.cell, robot.heading));
                     }
                 }
-                poses.push((t, robot.cell, robot.heading));
             }
             Action::Finished => break,
             other => panic!("unexpected action {other:?}"),
         }
-        started_at.get_or_insert(0.0);
     }
     (started_at.unwrap_or(0.0), poses)
 }
@@ -208,9 +219,11 @@ fn table_1_programs_have_the_papers_blocks_and_values() {
                     i += 2;
                 }
                 RotAction::Wait => {
-                    assert_eq!(types[i], "system_delay");
-                    assert_eq!(number(&chain[i], "TIME_DELAY"), 186.0);
-                    i += 1;
+                    // 1.86 s as two blocks within the editor's range.
+                    assert_eq!(&types[i..i + 2], ["system_delay", "system_delay"]);
+                    assert_eq!(number(&chain[i], "TIME_DELAY"), 127.0);
+                    assert_eq!(number(&chain[i + 1], "TIME_DELAY"), 59.0);
+                    i += 2;
                 }
             }
         }
@@ -239,5 +252,6 @@ fn a_plan_without_rotations_is_refused_with_the_step_named() {
         Err(e) => panic!("{e}"),
     }
     let waits = program_for(&[RotAction::Wait, RotAction::Wait], &PrimitiveProfile::default());
-    assert_eq!(waits.body.len(), 3);
+    // The flash wait, then each 1.86 s wait as two delay blocks.
+    assert_eq!(waits.body.len(), 5);
 }

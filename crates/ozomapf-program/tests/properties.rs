@@ -3,6 +3,7 @@
 
 use proptest::prelude::*;
 
+use ozomapf_program::ozocode_write::split_delays;
 use ozomapf_program::{
     read_ozocode, reflex, write_ozocode, Action, Branch, Color, ColorSource, CompareOp, Condition, Direction, ExitMode,
     Interpreter, LoopMode, Program, Robot, SpeedTable, Statement,
@@ -164,9 +165,11 @@ fn apply(text: &str, edit: &Edit) -> String {
 proptest! {
     #[test]
     fn model_to_xml_to_model_is_the_identity(program in program()) {
+        // Long delays are written as several blocks of at most 127 units.
         let text = write_ozocode(&program);
         let back = read_ozocode(&text);
-        prop_assert_eq!(back.as_ref(), Ok(&program), "{}", text);
+        let expected = Program::new(split_delays(&program.body));
+        prop_assert_eq!(back.as_ref(), Ok(&expected), "{}", text);
     }
 
     #[test]

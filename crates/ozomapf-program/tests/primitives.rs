@@ -8,8 +8,8 @@ use ozomapf_core::rotation::{turn_left, turn_right, validate_rotations, RotActio
 use ozomapf_core::{Cell, Dir, Instance, Plan, Semantics};
 use ozomapf_program::primitives::{program_for, PrimitiveError};
 use ozomapf_program::{
-    primitive_programs, read_ozocode, write_ozocode, Action, Color, Direction, Interpreter, PrimitiveProfile, Robot,
-    StartSignal,
+    check_ozocode, primitive_programs, read_ozocode, write_ozocode, Action, Color, Direction, Interpreter,
+    PrimitiveProfile, Robot, StartSignal,
 };
 use ozomapf_solve::rotation::{solve_rotations, StartHeadings};
 use ozomapf_solve::{SolveOptions, SolveOutcome};
@@ -141,6 +141,7 @@ fn replays_reproduce_the_plans_moves_and_timing() {
             for (k, ap) in programs.iter().enumerate() {
                 assert_eq!(ap.name, inst.agents[k].name);
                 let file = write_ozocode(&ap.program);
+                assert_eq!(check_ozocode(&file), Ok(vec![]), "{name}/{}: program check", ap.name);
                 let back = read_ozocode(&file).unwrap();
                 assert_eq!(back, ap.program, "{name}/{}: the file does not read back", ap.name);
                 let st = states(&plan, k);
@@ -254,4 +255,21 @@ fn a_plan_without_rotations_is_refused_with_the_step_named() {
     let waits = program_for(&[RotAction::Wait, RotAction::Wait], &PrimitiveProfile::default());
     // The flash wait, then each 1.86 s wait as two delay blocks.
     assert_eq!(waits.body.len(), 5);
+}
+
+#[test]
+fn primitive_files_for_the_papers_maps_pass_check() {
+    // The paper's maps that the rotation solver plans within its time limit in a debug build.
+    for name in ["snake", "rotation", "ordering"] {
+        let (inst, plan) = solved(name, Semantics::M2u);
+        for profile in [
+            PrimitiveProfile::default(),
+            PrimitiveProfile { start: StartSignal::Countdown { countdown_s: 3.0 }, ..PrimitiveProfile::default() },
+        ] {
+            for ap in primitive_programs(&inst, &plan, &profile).unwrap() {
+                let file = write_ozocode(&ap.program);
+                assert_eq!(check_ozocode(&file), Ok(vec![]), "{name}/{}", ap.name);
+            }
+        }
+    }
 }

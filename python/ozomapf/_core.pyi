@@ -20,6 +20,7 @@ __all__ = [
     "__version__",
     "builtin",
     "builtin_names",
+    "check_ozocode",
     "compile_show",
     "desync_study",
     "detect_instance_format",
@@ -290,6 +291,7 @@ def plan_headings(plan: Plan) -> list[list[str]] | None: ...
 def interpret_program(
     ozocode: str, colors: list[str], segments: int, max_actions: int = 100
 ) -> list[tuple[str, float, str]]: ...
+def check_ozocode(text: str) -> list[tuple[int, int, str]]: ...
 def desync_study(
     instance: Instance,
     plan: Plan,

@@ -7,6 +7,8 @@
 //! - `primitive_programs(instance, plan, timing_toml, format)`: per robot `(agent name, text)`;
 //!   `primitive_placements(...)`: per robot `(agent name, start tile, start heading)`;
 //! - `solve_rotations(...)`, `validate_rotations(...)`, `plan_headings(plan)`;
+//! - `check_ozocode(text)`: `ozomapf program check` for `.ozocode` files, `(line, column,
+//!   message)` per problem;
 //! - `interpret_program(ozocode, colors, segments, max_actions)`: the action trace of a program
 //!   in the interpreter with a scripted mock robot (the reference the Python stand-in is
 //!   compared with).
@@ -19,7 +21,7 @@ use ozomapf_core::rotation::{heading_name, parse_heading, validate_rotations_fro
 use ozomapf_core::Dir;
 use ozomapf_program::primitives::{primitive_programs as make_programs, PrimitiveProfile};
 use ozomapf_program::{
-    read_ozocode, reflex, write_ozocode, write_python, Action, Color, Direction, Interpreter, Program, PythonOptions,
+    check_ozocode as check_file, read_ozocode, reflex, write_ozocode, write_python, Action, Color, Direction, Interpreter, Program, PythonOptions,
     Robot, SpeedTable,
 };
 use ozomapf_show::{Profile, PRESETS};
@@ -305,7 +307,18 @@ fn interpret_program(
     Ok(out)
 }
 
+/// Every problem in an `.ozocode` file, in file order, as `(line, column, message)`: blocks the
+/// twin does not know or cannot run, numbers outside the editor's range -128..127, encodings the
+/// repository's table of public files lacks. `ValueError` ("line L, column C: ...") if the text
+/// is not Blockly XML.
+#[pyfunction]
+fn check_ozocode(text: &str) -> PyResult<Vec<(u32, u32, String)>> {
+    let found = check_file(text).map_err(|e| value_error(e.to_string()))?;
+    Ok(found.into_iter().map(|f| (f.line, f.column, f.message)).collect())
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(check_ozocode, m)?)?;
     m.add_function(wrap_pyfunction!(reflex_program, m)?)?;
     m.add_function(wrap_pyfunction!(primitive_programs, m)?)?;
     m.add_function(wrap_pyfunction!(primitive_placements, m)?)?;

@@ -6,6 +6,9 @@
 - ``ozomapf program primitives INSTANCE|PLAN -o DIR``: one primitive program per robot
   (``DIR/<agent>.ozocode``) that plays its rotation-aware plan with timed primitives (the
   paper's section 5, Table 1).
+- ``ozomapf program check FILE.ozocode|FILE.py``: what in a program file would not load as
+  written or cannot run in the twin, each with line and column (exit 1 if anything, 2 if
+  unreadable).
 
 Also the rotation-aware solving and validation that ``ozomapf solve --rotations`` uses.
 """
@@ -39,6 +42,11 @@ EXAMPLES_REFLEX = """
   ozomapf program reflex --wait-for-flash -o reflex.py     Ozobot Python, starts on the red flash
   ozomapf program reflex --preset large -o reflex.ozocode  speeds of another display preset
   ozomapf program reflex --profile my.toml -o reflex.py    speeds of a display profile file
+"""
+
+EXAMPLES_CHECK = """
+  ozomapf program check reflex.ozocode        blocks, numbers and encodings, with line and column
+  ozomapf program check my_program.ozocode    any editor file: what the twin cannot run, by name
 """
 
 EXAMPLES_PRIMITIVES = """
@@ -91,7 +99,7 @@ def register(subparsers: Any) -> None:
         help="write robot programs: the reflex program, or per-robot primitive programs",
         description="Writes Ozobot Evo programs: 'reflex', the one program every robot runs on the display "
         "(the paper's Algorithms 2-3), or 'primitives', one timed program per robot for a printed grid.",
-        examples=EXAMPLES_REFLEX + EXAMPLES_PRIMITIVES,
+        examples=EXAMPLES_REFLEX + EXAMPLES_PRIMITIVES + EXAMPLES_CHECK,
     )
     sub = p.add_subparsers(dest="program_command", metavar="KIND", required=True)
 
@@ -131,6 +139,20 @@ def register(subparsers: Any) -> None:
     q.add_argument("--format", choices=["ozocode", "py"], default="ozocode", help="program form")
     q.add_argument("-o", "--output", metavar="DIR", required=True, help="the folder for the programs")
     q.set_defaults(run=run_primitives)
+
+    c = add_command(
+        sub,
+        "check",
+        help="check a program file: unknown blocks, numbers out of range, unconfirmed encodings",
+        description="Reports, each with line and column: blocks the reader does not know or the twin cannot run "
+        "(IR messages, proximity sensors), numbers outside the editor's range -128..127, and encodings (block "
+        "types, fields and dropdown values, inputs, mutations) that no public Ozobot file in the repository's table "
+        "shows. For .py files: names the program uses that the installed Ozobot library lacks. Exit 0 if nothing is "
+        "found, 1 if something is, 2 if the file cannot be read.",
+        examples=EXAMPLES_CHECK,
+    )
+    c.add_argument("file", metavar="FILE", help="a .ozocode or .py program")
+    c.set_defaults(run=run_check)
 
 
 def _read(path: str) -> str:
@@ -198,4 +220,38 @@ def run_primitives(args: argparse.Namespace) -> int:
         path = out / f"{re.sub(r'[^A-Za-z0-9._-]', '_', name)}.{args.format}"
         write_output(str(path), text)
         note(f"{name}: start at ({start[0]},{start[1]}) facing {heading} -> {path}")
+    return EXIT_OK
+
+
+def _check_python(path: Path) -> list[tuple[int, int, str]]:
+    try:
+        from ozomapf.twin.evo_check import check_python_program  # type: ignore[import-not-found,unused-ignore]
+    except ImportError:
+        raise CliError(f"{path}: checking .py programs needs ozomapf.twin.evo_check, not installed") from None
+    try:
+        found: list[tuple[int, int, str]] = check_python_program(path)
+    except ozomapf.InputError as e:
+        raise CliError(str(e)) from None
+    return found
+
+
+def run_check(args: argparse.Namespace) -> int:
+    path = Path(args.file)
+    if path.suffix.lower() == ".py":
+        found = _check_python(path)
+    else:
+        try:
+            found = _core.check_ozocode(path.read_text(encoding="utf-8-sig"))
+        except OSError as e:
+            raise CliError(f"{path}: cannot read the file: {e.strerror or e}") from None
+        except UnicodeDecodeError:
+            raise CliError(f"{path}: not a text file (UTF-8)") from None
+        except ValueError as e:
+            raise CliError(f"{path}: {e}") from None
+    for line, column, message in found:
+        print(f"{path}:{line}:{column}: {message}")
+    if found:
+        note(f"{path}: {len(found)} problem{'s' if len(found) != 1 else ''}")
+        return EXIT_FAIL
+    note(f"{path}: no problems")
     return EXIT_OK

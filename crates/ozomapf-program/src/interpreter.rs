@@ -107,9 +107,14 @@ pub struct Interpreter {
     frames: Vec<Frame>,
     rng: u64,
     events: Vec<(BlockRef, Event)>,
+    led_rgb: Option<[u8; 3]>,
     last_block: Option<BlockRef>,
     ended: Option<Action>,
 }
+
+/// The most events an interpreter keeps between two [`Interpreter::take_events`]; later ones
+/// are dropped (the LED state, [`Interpreter::led_rgb`], is kept up to date regardless).
+pub const MAX_KEPT_EVENTS: usize = 4096;
 
 impl Interpreter {
     /// An interpreter at the start of the program: the very blocks its `.ozocode` file holds.
@@ -152,6 +157,7 @@ impl Interpreter {
             frames: Vec::new(),
             rng: 0x9E37_79B9_7F4A_7C15,
             events: Vec::new(),
+            led_rgb: None,
             last_block: None,
             ended: None,
         }
@@ -196,7 +202,19 @@ impl Interpreter {
         lo + ((r >> 11) as f64 / (1u64 << 53) as f64 * span).floor().min(span - 1.0)
     }
 
+    /// The colour the program last set the LEDs to (`None` before any LED block; `[0, 0, 0]`:
+    /// off).
+    pub fn led_rgb(&self) -> Option<[u8; 3]> {
+        self.led_rgb
+    }
+
     fn event(&mut self, op: usize, event: Event) {
+        if let Event::Led { rgb, .. } = &event {
+            self.led_rgb = Some(*rgb);
+        }
+        if self.events.len() >= MAX_KEPT_EVENTS {
+            return;
+        }
         if let Some(b) = self.code.block(op).cloned() {
             self.events.push((b, event));
         }

@@ -21,11 +21,27 @@ use ozomapf_program::{Action, Color, Direction, Interpreter, Robot};
 pub trait Controller {
     /// The next action; `io` is the program's view of the robot now.
     fn step(&mut self, io: &mut ProgramIo<'_>) -> Action;
+    /// The program block the current action came from, as `type@line:column`, if known.
+    fn block(&self) -> Option<String> {
+        None
+    }
+    /// The colour the program last set the LEDs to, if it set them.
+    fn led_rgb(&self) -> Option<[u8; 3]> {
+        None
+    }
 }
 
 impl Controller for Interpreter {
     fn step(&mut self, io: &mut ProgramIo<'_>) -> Action {
         Interpreter::step(self, io)
+    }
+
+    fn block(&self) -> Option<String> {
+        self.last_block().map(|b| format!("{}@{}:{}", b.kind, b.line, b.column))
+    }
+
+    fn led_rgb(&self) -> Option<[u8; 3]> {
+        Interpreter::led_rgb(self)
     }
 }
 

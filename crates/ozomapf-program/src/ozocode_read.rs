@@ -111,7 +111,6 @@ pub fn read_ozocode(text: &str) -> Result<Program, ReadError> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     match read_statement_model(text) {
         Ok(program) => Ok(program),
-        Err(e) if matches!(e.kind, ReadErrorKind::Xml(_) | ReadErrorKind::NotBlockly { .. }) => Err(e),
         Err(_) => {
             let ws = crate::workspace_read::read_workspace(text)?;
             match crate::vm::compile(&ws) {

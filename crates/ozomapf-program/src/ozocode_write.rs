@@ -241,8 +241,8 @@ pub const MAX_NUMBER: f64 = 127.0;
 /// The smallest number the editor accepts in a number block.
 pub const MIN_NUMBER: f64 = -128.0;
 
-/// The most `system_delay` blocks one long delay becomes (81 s); the last holds the rest, out of
-/// the editor's range if the delay is longer (`ozomapf program check` reports it).
+/// The most `system_delay` blocks one long delay becomes (81 s). A longer delay stays one block,
+/// out of the editor's range (`ozomapf program check` reports it).
 pub const MAX_DELAY_BLOCKS: usize = 64;
 
 /// The statements with every delay longer than [`MAX_NUMBER`] units split into several.
@@ -250,11 +250,11 @@ pub fn split_delays(body: &[Statement]) -> Vec<Statement> {
     let mut out = Vec::with_capacity(body.len());
     for s in body {
         match s {
-            Statement::Delay { delay_10ms } if *delay_10ms > MAX_NUMBER => {
+            Statement::Delay { delay_10ms }
+                if *delay_10ms > MAX_NUMBER && *delay_10ms <= MAX_NUMBER * MAX_DELAY_BLOCKS as f64 =>
+            {
                 let mut left = *delay_10ms;
-                let mut blocks = 1;
-                while left > MAX_NUMBER && blocks < MAX_DELAY_BLOCKS {
-                    blocks += 1;
+                while left > MAX_NUMBER {
                     out.push(Statement::Delay { delay_10ms: MAX_NUMBER });
                     left -= MAX_NUMBER;
                 }

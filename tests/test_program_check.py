@@ -9,7 +9,6 @@ from collections.abc import Callable
 from pathlib import Path
 
 import pytest
-
 from conftest import Result
 
 PRESETS = ["prototype", "large", "xlarge", "manual"]

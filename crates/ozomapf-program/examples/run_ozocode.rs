@@ -1,11 +1,11 @@
 //! Reads `.ozocode` files and runs each against a toy robot on an endless straight line whose
-//! surface colour cycles red, black, blue, white: prints whether the file is read, what stops it
-//! from running in the twin (block, line, column), and the first actions and events with the
-//! block each came from. The twin proper is `ozomapf simulate MAP --program FILE`.
+//! surface colour cycles red, black, blue, white: prints whether the file is read, whether
+//! writing and reading it again gives the same workspace, what stops it from running in the twin
+//! (block, line, column), and the first actions and events with the block each came from. The twin proper is `ozomapf simulate MAP --program FILE`.
 //!
 //! `cargo run -p ozomapf-program --example run_ozocode -- FILE...`
 
-use ozomapf_program::{read_workspace, Action, Color, Direction, Interpreter, Robot};
+use ozomapf_program::{read_workspace, write_workspace, Action, Color, Direction, Interpreter, Robot};
 
 struct Toy {
     reads: usize,
@@ -42,6 +42,9 @@ fn main() {
                 continue;
             }
         };
+        let same = read_workspace(&write_workspace(&ws)).as_ref() == Ok(&ws);
+        println!("{path}: read-write-read gives the same workspace: {same}");
+        failed |= !same;
         let mut interpreter = match Interpreter::from_workspace(&ws) {
             Ok(i) => i,
             Err(errors) => {

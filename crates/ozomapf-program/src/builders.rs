@@ -103,10 +103,11 @@ pub fn wait_for_surface_color(color: Color) -> Statement {
     }
 }
 
-/// A delay of `t_s` seconds, rounded to the block's 10 ms unit, as `system_delay` blocks of at
-/// most 127 units each (the editor's number range; 1.86 s is 127 + 59).
-pub fn delay_s(t_s: f64) -> Vec<Statement> {
-    crate::ozocode_write::split_delays(&[Statement::Delay { delay_10ms: (t_s * 100.0).round() }])
+/// A delay of `t_s` seconds, rounded to the block's 10 ms unit. One statement, whatever its
+/// length: the `.ozocode` writer splits delays longer than 1.27 s into several blocks within the
+/// editor's number range ([`crate::ozocode_write::split_delays`]).
+pub fn delay_s(t_s: f64) -> Statement {
+    Statement::Delay { delay_10ms: (t_s * 100.0).round() }
 }
 
 /// The speeds and padding waits that make every primitive action last the same time: the
@@ -204,9 +205,8 @@ impl SequenceBuilder {
     }
 
     /// Wait `t_s` seconds (rounded to 10 ms).
-    pub fn delay_s(mut self, t_s: f64) -> SequenceBuilder {
-        self.body.extend(delay_s(t_s));
-        self
+    pub fn delay_s(self, t_s: f64) -> SequenceBuilder {
+        self.push(delay_s(t_s))
     }
 
     pub fn stop_motors(self) -> SequenceBuilder {
@@ -262,10 +262,13 @@ mod tests {
     #[test]
     fn delays_round_to_the_10_ms_unit() {
         let d = |delay_10ms| Statement::Delay { delay_10ms };
-        assert_eq!(delay_s(0.85), vec![d(85.0)]);
-        assert_eq!(delay_s(1.86), vec![d(127.0), d(59.0)]);
-        assert_eq!(delay_s(3.0), vec![d(127.0), d(127.0), d(46.0)]);
-        assert_eq!(delay_s(0.004), vec![d(0.0)]);
+        assert_eq!(delay_s(0.85), d(85.0));
+        assert_eq!(delay_s(1.86), d(186.0));
+        assert_eq!(delay_s(0.004), d(0.0));
+        // The writer splits what the editor's number range cannot hold.
+        use crate::ozocode_write::split_delays;
+        assert_eq!(split_delays(&[d(186.0)]), vec![d(127.0), d(59.0)]);
+        assert_eq!(split_delays(&[d(300.0)]), vec![d(127.0), d(127.0), d(46.0)]);
     }
 
     #[test]
@@ -281,8 +284,7 @@ mod tests {
                 Statement::Delay { delay_10ms: 5.0 },
                 Statement::Rotate { angle_deg: 90.0, speed_mm_s: 15.0 },
                 Statement::Delay { delay_10ms: 85.0 },
-                Statement::Delay { delay_10ms: 127.0 },
-                Statement::Delay { delay_10ms: 59.0 },
+                Statement::Delay { delay_10ms: 186.0 },
             ]
         );
     }

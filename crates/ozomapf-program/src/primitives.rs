@@ -22,7 +22,7 @@
 //! as OzoMorph starts its robots), or a countdown: the program waits `countdown_s` after it is
 //! started (by hand, all robots at once).
 
-use crate::builders::{wait_for_surface_color, PrimitiveTiming, SequenceBuilder};
+use crate::builders::{delay_s, wait_for_surface_color, PrimitiveTiming, SequenceBuilder};
 use crate::color::Color;
 use crate::model::Program;
 use ozomapf_core::rotation::{actions, headings_or_derived, RotAction};
@@ -234,7 +234,7 @@ pub fn program_for(actions: &[RotAction], profile: &PrimitiveProfile) -> Program
     let mut b = SequenceBuilder::new();
     b = match profile.start {
         StartSignal::Flash(color) => b.push(wait_for_surface_color(color)),
-        StartSignal::Countdown { countdown_s } => b.delay_s(countdown_s),
+        StartSignal::Countdown { countdown_s } => b.push(delay_s(countdown_s)),
     };
     for a in actions {
         b = match a {

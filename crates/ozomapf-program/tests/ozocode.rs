@@ -2,6 +2,7 @@
 //! the block type and line.
 
 use ozomapf_program::ozocode_read::MAX_NESTING;
+use ozomapf_program::ozocode_write::split_delays;
 use ozomapf_program::{
     constant_speed, read_ozocode, reflex, write_ozocode, Branch, Color, ColorSource, CompareOp, Condition, Direction,
     LoopMode, PrimitiveTiming, Program, ReadErrorKind, SequenceBuilder, SpeedTable, Statement,
@@ -10,7 +11,9 @@ use ozomapf_program::{
 fn round_trip(program: &Program) {
     let text = write_ozocode(program);
     let back = read_ozocode(&text).unwrap_or_else(|e| panic!("own output refused: {e}\n{text}"));
-    assert_eq!(&back, program, "round trip changed the program:\n{text}");
+    // Waits longer than 1.27 s come back as the several blocks the file holds.
+    let written = Program::new(split_delays(&program.body));
+    assert_eq!(back, written, "round trip changed the program:\n{text}");
     assert_eq!(write_ozocode(&back), text, "writing is not deterministic");
 }
 

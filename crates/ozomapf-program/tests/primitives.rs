@@ -6,10 +6,11 @@
 use ozomapf_core::formats::builtin;
 use ozomapf_core::rotation::{turn_left, turn_right, validate_rotations, RotAction};
 use ozomapf_core::{Cell, Dir, Instance, Plan, Semantics};
+use ozomapf_program::ozocode_write::split_delays;
 use ozomapf_program::primitives::{program_for, PrimitiveError};
 use ozomapf_program::{
     check_ozocode, primitive_programs, read_ozocode, write_ozocode, Action, Color, Direction, Interpreter,
-    PrimitiveProfile, Robot, StartSignal,
+    PrimitiveProfile, Program, Robot, StartSignal,
 };
 use ozomapf_solve::rotation::{solve_rotations, StartHeadings};
 use ozomapf_solve::{SolveOptions, SolveOutcome};
@@ -143,7 +144,9 @@ fn replays_reproduce_the_plans_moves_and_timing() {
                 let file = write_ozocode(&ap.program);
                 assert_eq!(check_ozocode(&file), Ok(vec![]), "{name}/{}: program check", ap.name);
                 let back = read_ozocode(&file).unwrap();
-                assert_eq!(back, ap.program, "{name}/{}: the file does not read back", ap.name);
+                // The file holds waits longer than 1.27 s as several delay blocks.
+                let written = Program::new(split_delays(&ap.program.body));
+                assert_eq!(back, written, "{name}/{}: the file does not read back", ap.name);
                 let st = states(&plan, k);
                 assert_eq!((ap.start, ap.heading), st[0]);
                 let (t0, poses) = replay(&back, st[0], &profile);
@@ -253,8 +256,7 @@ fn a_plan_without_rotations_is_refused_with_the_step_named() {
         Err(e) => panic!("{e}"),
     }
     let waits = program_for(&[RotAction::Wait, RotAction::Wait], &PrimitiveProfile::default());
-    // The flash wait, then each 1.86 s wait as two delay blocks.
-    assert_eq!(waits.body.len(), 5);
+    assert_eq!(waits.body.len(), 3);
 }
 
 #[test]

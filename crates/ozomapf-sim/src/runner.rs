@@ -193,7 +193,6 @@ pub fn simulate_controlled<'c, W: World>(
                     color: robot.reading.color.name(),
                     action: robot.firmware.doing(),
                     line_speed_mm_s: robot.firmware.line_speed_mm_s,
-                    block: robot.controller.block(),
                     led: robot.controller.led_rgb().map(|[r, g, b]| format!("#{r:02x}{g:02x}{b:02x}")),
                 });
             }

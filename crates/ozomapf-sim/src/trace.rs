@@ -22,10 +22,6 @@ pub struct TraceSample {
     pub action: &'static str,
     /// The line-following speed the program set.
     pub line_speed_mm_s: f64,
-    /// The program block the current action came from (`type@line:column` in the program
-    /// file), when the program is an `.ozocode` file.
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub block: Option<String>,
     /// The LEDs' colour (`#rrggbb`) once the program has set them.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub led: Option<String>,

@@ -21,8 +21,8 @@ use ozomapf_core::rotation::{heading_name, parse_heading, validate_rotations_fro
 use ozomapf_core::Dir;
 use ozomapf_program::primitives::{primitive_programs as make_programs, PrimitiveProfile};
 use ozomapf_program::{
-    check_ozocode as check_file, read_ozocode, reflex, write_ozocode, write_python, Action, Color, Direction, Interpreter, Program, PythonOptions,
-    Robot, SpeedTable,
+    check_ozocode as check_file, read_ozocode, reflex, write_ozocode, write_python, Action, Color, Direction,
+    Interpreter, Program, PythonOptions, Robot, SpeedTable,
 };
 use ozomapf_show::{Profile, PRESETS};
 use ozomapf_solve::rotation::{solve_rotations as solve_rot, StartHeadings};

@@ -2,8 +2,8 @@
 //! procedure definitions, loose blocks), the declared variables, and every block with its fields,
 //! value inputs, statement inputs and mutation, exactly as written.
 //!
-//! This is the form [`crate::ozocode_read::read_workspace`] gives for any `.ozocode` file, not
-//! only ozomapf's own; [`crate::ozocode_write::write_workspace`] writes it back and
+//! This is the form [`crate::workspace_read::read_workspace`] gives for any `.ozocode` file, not
+//! only ozomapf's own; [`crate::workspace_write::write_workspace`] writes it back and
 //! [`crate::vm`] compiles it for the [`crate::Interpreter`]. Positions ([`Pos`]) and block ids
 //! are kept for messages and the run's trace but take no part in equality, so that reading,
 //! writing and reading again gives an equal workspace.

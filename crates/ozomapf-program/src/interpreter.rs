@@ -10,7 +10,9 @@
 //! than [`MAX_INSTANT_BLOCKS_PER_STEP`] such blocks without any action (a loop that never
 //! moves or waits) gets [`Action::Error`].
 //!
-//! What each block does is [`crate::vm`]'s list. Lights and speech take no time: they are kept as
+//! What each block does is [`crate::vm`]'s list. A `system_delay` of 127 units followed by more
+//! constant `system_delay`s is one [`Action::Delay`]: the form of one long wait in a file, as
+//! numbers stop at 127 ([`crate::ozocode_write::split_delays`]). Lights and speech take no time: they are kept as
 //! [`Event`]s ([`Interpreter::take_events`]), each with the block it came from, and
 //! [`Interpreter::last_block`] names the block of the last action returned.
 //!
@@ -22,6 +24,7 @@ use thiserror::Error;
 
 use crate::color::Color;
 use crate::model::{Direction, Program};
+use crate::ozocode_write::MAX_NUMBER;
 use crate::vm::{compile, Arith, BlockRef, Cmp, Code, CompileError, Event, Op, Value, LINE_SEARCH_STEP_MM};
 use crate::workspace::Workspace;
 
@@ -432,9 +435,22 @@ impl Interpreter {
                     let angle_deg = self.pop_num();
                     Some(Action::Rotate { angle_deg, speed_mm_s })
                 }
-                Op::Delay { scale_s } => {
-                    let t_s = (self.pop_num() * scale_s).max(0.0);
-                    Some(Action::Delay { t_s })
+                Op::Delay { units_per_s } => {
+                    let mut last = self.pop_num();
+                    let mut units = last.max(0.0);
+                    // A full block of 127 units followed by another constant `system_delay` is
+                    // one long wait written as several blocks (numbers stop at 127): one action.
+                    while let (Some(Op::Push(Value::Num(n))), Some(Op::Delay { units_per_s: next })) =
+                        (self.code.ops.get(self.pc), self.code.ops.get(self.pc + 1))
+                    {
+                        if *next != units_per_s || units_per_s != 100.0 || last != MAX_NUMBER {
+                            break;
+                        }
+                        last = *n;
+                        units += n.max(0.0);
+                        self.pc += 2;
+                    }
+                    Some(Action::Delay { t_s: units / units_per_s })
                 }
                 Op::DelaySecondsTenths => {
                     let tenths = self.pop_num();

@@ -165,9 +165,9 @@ pub(crate) enum Op {
     MoveStep,
     /// Pops speed, angle.
     Rotate,
-    /// Pops a delay and waits it times `scale_s` seconds.
+    /// Pops a delay and waits it divided by `units_per_s` seconds.
     Delay {
-        scale_s: f64,
+        units_per_s: f64,
     },
     /// Pops tenths then seconds.
     DelaySecondsTenths,
@@ -698,7 +698,7 @@ impl Compiler {
             }
             "system_delay" => {
                 self.input(b, "TIME_DELAY", at);
-                self.emit(Op::Delay { scale_s: 0.01 }, at);
+                self.emit(Op::Delay { units_per_s: 100.0 }, at);
             }
             "ozobot_delay_dropdown" => {
                 let s = self.number_field(b, "WAIT_TIME");
@@ -710,7 +710,7 @@ impl Compiler {
             "ozobot_delay_dropdown_simple" => {
                 let s = self.number_field(b, "WAIT_TIME");
                 self.emit(Op::Push(Value::Num(s)), at);
-                self.emit(Op::Delay { scale_s: 1.0 }, at);
+                self.emit(Op::Delay { units_per_s: 1.0 }, at);
             }
             "system_exit" => self.emit(Op::Exit, at),
             "ozobot_LED_colour_picker" => {

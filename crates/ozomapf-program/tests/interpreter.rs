@@ -191,10 +191,10 @@ fn motion_blocks_become_actions_with_their_parameters() {
         vec![
             Action::Move { distance_mm: 50.0, speed_mm_s: 127.0 },
             Action::Rotate { angle_deg: -90.0, speed_mm_s: 15.0 },
-            // 186 units are written as two blocks within the editor's range, 127 + 59.
-            Action::Delay { t_s: 1.27 },
-            Action::Delay { t_s: 0.59 },
+            // 186 units are written as two blocks within the editor's range, 127 + 59: one wait.
+            Action::Delay { t_s: 1.86 },
             Action::StopMotors,
+            Action::Finished,
             Action::Finished,
         ]
     );
@@ -300,4 +300,18 @@ fn a_negative_delay_waits_no_time() {
     let program = Program::new(vec![Statement::Delay { delay_10ms: -50.0 }]);
     let mut interpreter = Interpreter::new(&program);
     assert_eq!(interpreter.step(&mut MockRobot::default()), Action::Delay { t_s: 0.0 });
+}
+
+#[test]
+fn a_long_wait_written_as_several_blocks_is_one_delay_but_separate_waits_stay_apart() {
+    let d = |delay_10ms| Statement::Delay { delay_10ms };
+    let mut robot = MockRobot::default();
+    let mut long = Interpreter::new(&Program::new(vec![d(300.0), d(50.0)]));
+    // 300 units are written as 127 + 127 + 46; the next block does not follow a full one.
+    assert_eq!(
+        steps(&mut long, &mut robot, 3),
+        vec![Action::Delay { t_s: 3.0 }, Action::Delay { t_s: 0.5 }, Action::Finished]
+    );
+    let mut apart = Interpreter::new(&Program::new(vec![d(100.0), d(50.0)]));
+    assert_eq!(steps(&mut apart, &mut robot, 2), vec![Action::Delay { t_s: 1.0 }, Action::Delay { t_s: 0.5 }]);
 }

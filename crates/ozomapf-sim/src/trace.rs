@@ -22,6 +22,9 @@ pub struct TraceSample {
     pub action: &'static str,
     /// The line-following speed the program set.
     pub line_speed_mm_s: f64,
+    /// The LEDs' colour (`#rrggbb`) once the program has set them.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub led: Option<String>,
 }
 
 /// One robot's replay.

@@ -227,7 +227,9 @@ def test_the_python_form_acts_like_the_ozocode_form(
     got = run_program(py, colors, segments, n, runtime)
     assert normalised(got) == normalised(expected)
     kinds = {k for k, _, _ in expected}
-    assert "follow_line" in kinds and "stop" in kinds
+    assert "follow_line" in kinds
+    # Algorithm 2 from confirmed blocks: a color off the speed table (white: no line) also stops.
+    assert ("stop" in kinds) == any(c not in ("red", "black", "blue") for c in colors)
     speeds = {a for k, a, _ in expected if k == "follow_line"}
     assert speeds <= {37.0, 30.0, 23.0, 21.0} and len(speeds) >= min(2, len(set(colors)))
 

@@ -288,9 +288,9 @@ mod tests {
             "        v_color = (await evo.data.surface_color.read()).value\n",
             "        if v_color == NamedColor.RED:\n            await evo.data.line_following_speed.write(37)\n",
             "        elif v_color == NamedColor.BLUE:\n",
-            "        else:\n            await evo.data.line_following_speed.write(21)\n",
-            "        if Direction.STRAIGHT in ways:\n            direction = Direction.STRAIGHT\n        else:\n            await evo.set_velocity(0, 0, 0)\n",
-            "        ways = await evo.follow_line(direction)\n",
+            // Algorithm 2 from confirmed blocks: a color off the table (white: no line) also stops.
+            "        else:\n            await evo.data.line_following_speed.write(21)\n            await evo.set_velocity(0, 0, 0)\n",
+            "        direction = Direction.STRAIGHT\n        ways = await evo.follow_line(direction)\n",
         ] {
             assert!(text.contains(needle), "{needle} not in\n{text}");
         }

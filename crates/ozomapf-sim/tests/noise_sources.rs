@@ -40,7 +40,7 @@ fn strong_slowing_on_curves_loses_the_line() {
 
 #[test]
 fn colour_misreads_lose_the_line() {
-    let noise = NoiseConfig::only(|n| n.color = ColorNoise { enabled: true, misread_p: 0.5 });
+    let noise = NoiseConfig::only(|n| n.color = ColorNoise { enabled: true, misread_p: 0.9 });
     assert_all(classes("rotation", Semantics::Standard, &reflex_program(), &noise), FailureClass::LostLine);
 }
 

@@ -4,6 +4,7 @@ panel that records a physical run (record.js -> POST /api/runs -> the run log)."
 
 from __future__ import annotations
 
+import dataclasses
 import io
 import json
 import math
@@ -93,6 +94,28 @@ def test_the_page_draws_the_simulated_robots(browser: Any) -> None:
             mm = ((x - 0.5) / PX_PER_MM, (y - 0.5) / PX_PER_MM)
             if all(math.dist(mm, (o["x_mm"], o["y_mm"])) > 2 * radius for o in others):
                 assert img.getpixel((x, y)) == ref.getpixel((x, y))
+
+
+def test_the_replay_shows_the_led_colour_the_program_set(browser: Any) -> None:
+    show = snake_show()
+    run = twin.simulate(show, noise="off", seed=0, trace=True)
+    assert run.trace is not None
+    # Robot 0's program set its LEDs to green (as an LED block leaves it in the trace samples).
+    trace = json.loads(json.dumps(run.trace))
+    for sample in trace["robots"][0]["samples"]:
+        sample["led"] = "#00ff00"
+    lit = dataclasses.replace(run, trace=trace)
+    with render.show_page(browser, show_with_replay(show, lit, noise="off"), px_per_mm=PX_PER_MM) as page:
+        img = screenshot(page, 2.0)
+        for i in range(len(trace["robots"])):
+            s = sample_at(trace, i, 2.0)
+            x, y = page.evaluate("(p) => window.ozomapf.toScreen(p)", [s["x_mm"], s["y_mm"]])
+            # Beside the centre (the heading line starts there): green only where the LED is set.
+            h = math.radians(s["heading_deg"])
+            px = img.getpixel((round(x - 2 * math.sin(h)), round(y + 2 * math.cos(h))))
+            assert isinstance(px, tuple)
+            green = px[1] > 180 and px[0] < 90 and px[2] < 90
+            assert green == (i == 0), (i, px)
 
 
 def test_a_physical_run_is_recorded_from_the_page(

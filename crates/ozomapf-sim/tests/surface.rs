@@ -144,7 +144,16 @@ fn drawn_at_matches_the_sampled_frame() {
 /// The map as drawn, item by item in drawing order (background, fills, borders, walls,
 /// perimeter), the last one covering `p` winning; white outside.
 fn map_by_hand(show: &Show, p: [f64; 2]) -> [u8; 3] {
-    use ozomapf_sim::shapes::{in_rect, on_outline};
+    // The rectangle [x, y, w, h] as a polygon; its outline stroked `width` wide as the polygon
+    // grown by half the width less the one shrunk by it.
+    let corners = |r: [f64; 4]| [[r[0], r[1]], [r[0] + r[2], r[1]], [r[0] + r[2], r[1] + r[3]], [r[0], r[1] + r[3]]];
+    let in_rect = |r: [f64; 4], p: P| in_convex(&corners(r), p);
+    let on_outline = |r: [f64; 4], width: f64, p: P| {
+        let h = width / 2.0;
+        let inner = [r[0] + h, r[1] + h, r[2] - width, r[3] - width];
+        in_rect([r[0] - h, r[1] - h, r[2] + width, r[3] + width], p)
+            && !(inner[2] > 0.0 && inner[3] > 0.0 && in_rect(inner, p))
+    };
     let m = &show.map;
     let mut rgb = [255, 255, 255];
     if in_rect(m.background.rect, p) {
@@ -162,7 +171,7 @@ fn map_by_hand(show: &Show, p: [f64; 2]) -> [u8; 3] {
     }
     for l in &m.walls.lines {
         let prim = ozomapf_show::Primitive::Line { s0_mm: 0.0, s1_mm: 1.0, from: l[0], to: l[1] };
-        if stroke_s(&prim, p, m.walls.width_mm / 2.0).is_some() {
+        if in_stroke(&prim, p, m.walls.width_mm / 2.0) {
             rgb = m.walls.rgb;
         }
     }

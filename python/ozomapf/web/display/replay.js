@@ -104,6 +104,14 @@ export function drawReplay(ctx, trace, tS, mmToPx, options = {}) {
     ctx.arc(c[0], c[1], radius, 0, 2 * Math.PI);
     ctx.fill();
     ctx.stroke();
+    // The top LED, in the colour the program set (trace samples carry `led` once it is set).
+    if (typeof p.led === "string" && /^#[0-9a-f]{6}$/i.test(p.led)) {
+      ctx.fillStyle = p.led;
+      ctx.beginPath();
+      ctx.arc(c[0], c[1], 0.3 * radius, 0, 2 * Math.PI);
+      ctx.fill();
+      ctx.stroke();
+    }
     const nose = toPx(robotPoint(p, (trace.radius_mm ?? 15) * 0.95, 0));
     ctx.beginPath();
     ctx.moveTo(c[0], c[1]);

@@ -5,6 +5,8 @@
 //!   semantics, with costs and conflicts exactly as [`ozomapf_core::validate()`] defines them.
 //! - [`eecbs::solve`]: EECBS (Li, Ruml and Koenig 2021), bounded-suboptimal, for
 //!   `CbsConfig::suboptimality > 1`, with a focal-search low level ([`focal_low_level`]).
+//! - [`lacam::solve`]: LaCAM* (Okumura 2023) with a swap-aware PIBT and a large-neighbourhood
+//!   refinement, anytime, for large swarms (`--solver lacam`; its plans are not proven optimal).
 //! - [`brute_force::optimal_cost`]: an independent Dijkstra over joint states, for tests.
 //!
 //! "No plan found" is a [`SolveOutcome::NoPlan`] with a reason, never a panic or an error.
@@ -33,6 +35,7 @@ pub mod focal_low_level;
 pub mod graph;
 mod hashing;
 pub mod heuristics;
+pub mod lacam;
 pub mod low_level;
 pub mod m2u_split;
 pub mod mdd;

@@ -1,0 +1,283 @@
+//! LaCAM*, an anytime solver for large swarms (Okumura 2023, "LaCAM: Search-Based Algorithm for
+//! Quick Multi-Agent Pathfinding", AAAI; "Improving LaCAM for Scalable Eventually Optimal
+//! Multi-Agent Pathfinding", IJCAI; "Engineering LaCAM*", AAMAS 2024), for standard and
+//! move-to-unoccupied semantics.
+//!
+//! The solve runs in two phases, both until the time limit:
+//! 1. [`search`]: LaCAM*'s search over configurations with [`pibt`] (swap-aware in standard
+//!    semantics) as configuration generator, depth first, until the first plan. When the node
+//!    store ([`nodes`]) reaches its memory budget before that, the search starts afresh with the
+//!    next seed (so memory stays bounded; LaCAM finds most plans in its first descent).
+//! 2. Anytime improvement: LaCAM* keeps searching (each plan it finds that costs less is taken),
+//!    taking turns with [`refine`], a large neighbourhood search over the plan's paths
+//!    ([`st_astar`] around a [`reservation`] table), in the manner of lacam3's refiners.
+//!
+//! The plan returned is the best found, never claimed optimal: its solver stats say
+//! `optimal: false`, the lower bound (the sum of the agents' distances), the time and cost of the
+//! first plan and the cost over time (`cost_over_time`: `[t_s, sum_of_costs]` pairs, the cost
+//! falling). [`m2u`] says how move-to-unoccupied changes PIBT. Deterministic: the same seed gives
+//! the same sequence of plans (the time limit only decides where it stops; without one, the
+//! improvement runs a fixed number of rounds).
+
+pub mod m2u;
+pub mod nodes;
+pub mod pibt;
+pub mod refine;
+pub mod reservation;
+pub mod rng;
+pub mod search;
+pub mod st_astar;
+
+use crate::heuristics::Heuristics;
+use crate::outcome::{NoPlanReason, SolveOptions, SolveOutcome, SolveStats};
+use crate::state_graph::StateGraph;
+use ozomapf_core::{AgentPath, Instance, Plan, Semantics, SolverInfo, VertexId};
+use search::{Search, Step};
+use std::time::Instant;
+
+/// Options of the LaCAM solver.
+#[derive(Clone, Debug)]
+pub struct LacamConfig {
+    /// Budget for the node store, MiB (`None`: none).
+    pub memory_limit_mib: Option<u64>,
+    /// Swap-aware PIBT (standard semantics).
+    pub swap: bool,
+    /// Improve the first plan (LaCAM* and the refinement); off: return the first plan.
+    pub anytime: bool,
+    /// Without a time limit: improvement rounds after the first plan.
+    pub rounds_without_limit: u64,
+}
+
+impl Default for LacamConfig {
+    fn default() -> Self {
+        LacamConfig { memory_limit_mib: Some(1400), swap: true, anytime: true, rounds_without_limit: 2000 }
+    }
+}
+
+/// Without a time limit: fresh starts at the memory budget before the search gives up.
+const MAX_RESTARTS_WITHOUT_LIMIT: u64 = 16;
+
+/// LaCAM* iterations between two refinement rounds.
+const SEARCH_STEPS_PER_ROUND: u32 = 20;
+
+/// Exact distances to each agent's goal (found as asked for, [`Heuristics`]).
+pub struct Dist<'a> {
+    graph: &'a StateGraph,
+    heur: Heuristics,
+}
+
+impl Dist<'_> {
+    #[inline]
+    pub fn get(&self, agent: usize, v: VertexId) -> u32 {
+        self.heur.to_goal(agent).borrow_mut().get(self.graph, v)
+    }
+}
+
+/// The best plan so far and how its cost fell.
+struct Best {
+    paths: Vec<Vec<VertexId>>,
+    cost: u64,
+    history: Vec<(f64, u64)>,
+}
+
+impl Best {
+    fn offer(&mut self, paths: Vec<Vec<VertexId>>, cost: u64, t_s: f64) -> bool {
+        if cost >= self.cost {
+            return false;
+        }
+        self.paths = paths;
+        self.cost = cost;
+        self.history.push((t_s, cost));
+        true
+    }
+}
+
+/// Per-agent paths of a sequence of configurations, each trimmed after its last arrival.
+fn paths_of(configs: &[Vec<VertexId>]) -> Vec<Vec<VertexId>> {
+    let n = configs[0].len();
+    (0..n)
+        .map(|i| {
+            let mut p: Vec<VertexId> = configs.iter().map(|c| c[i]).collect();
+            while p.len() > 1 && p[p.len() - 1] == p[p.len() - 2] {
+                p.pop();
+            }
+            p
+        })
+        .collect()
+}
+
+fn soc(paths: &[Vec<VertexId>]) -> u64 {
+    paths.iter().map(|p| p.len() as u64 - 1).sum()
+}
+
+/// Solves `instance` with LaCAM* under `opts.semantics`: the best plan found by the time limit
+/// ([`SolveOutcome::Solved`], not proven optimal), [`NoPlanReason::TimeLimit`] when none was
+/// found by then, [`NoPlanReason::Infeasible`] when an agent cannot reach its goal or the search
+/// ran out of configurations without a plan (LaCAM is complete: then there is none). A search
+/// that keeps filling its memory budget (`config.memory_limit_mib`) before a plan starts afresh
+/// until the time limit; without one it gives up after [`MAX_RESTARTS_WITHOUT_LIMIT`] starts
+/// (reported as [`NoPlanReason::TimeLimit`]: [`NoPlanReason`] has no memory reason).
+pub fn solve(instance: &Instance, opts: &SolveOptions, config: &LacamConfig) -> SolveOutcome {
+    let started = Instant::now();
+    let deadline = opts.time_limit.map(|d| started + d);
+    let expired = || deadline.is_some_and(|d| Instant::now() >= d);
+    let mut stats = SolveStats::default();
+    let finish = |mut stats: SolveStats, reason: NoPlanReason| {
+        stats.time_s = started.elapsed().as_secs_f64();
+        SolveOutcome::NoPlan { reason, stats }
+    };
+    if let Err((agent, problem)) = instance.check() {
+        return finish(stats, NoPlanReason::Infeasible { agent, message: problem.to_string() });
+    }
+    let grid = &instance.grid;
+    let vertex = |c| grid.vertex(c).expect("checked: on the map");
+    let starts: Vec<VertexId> = instance.agents.iter().map(|a| vertex(a.start)).collect();
+    let goals: Vec<VertexId> = instance.agents.iter().map(|a| vertex(a.goal)).collect();
+    let graph = StateGraph::grid(grid);
+    let dist = Dist { graph: &graph, heur: Heuristics::new(&graph, &goals, &starts) };
+    for (i, &s) in starts.iter().enumerate() {
+        let d = dist.get(i, s);
+        if d == u32::MAX {
+            let a = &instance.agents[i];
+            let message = format!("agent '{}' cannot reach its goal {} from its start {}", a.name, a.goal, a.start);
+            return finish(stats, NoPlanReason::Infeasible { agent: i, message });
+        }
+        stats.lower_bound += d as u64;
+    }
+    let byte_limit = config.memory_limit_mib.map_or(usize::MAX, |m| (m as usize) << 20);
+    let semantics = opts.semantics;
+    let new_search = |seed: u64| {
+        let pibt = pibt::Pibt::new(&graph, &dist, &goals, semantics, config.swap, seed);
+        Search::new(pibt, &starts, &goals, seed, byte_limit)
+    };
+    let mut restarts = 0u64;
+    let mut search = new_search(opts.seed);
+    let mut iterations = 0u64;
+    let mut generated = 0u64;
+    let mut best = Best { paths: Vec::new(), cost: u64::MAX, history: Vec::new() };
+    // Phase 1: the first plan.
+    let mut searching = true;
+    loop {
+        if search.iterations % 64 == 0 && expired() {
+            break;
+        }
+        match search.step() {
+            Step::Searching => {}
+            Step::Exhausted => {
+                stats.expanded = iterations + search.iterations;
+                let message = format!("no plan exists under {semantics} semantics: LaCAM explored every configuration");
+                return finish(stats, NoPlanReason::Infeasible { agent: 0, message });
+            }
+            Step::Full if deadline.is_none() && restarts >= MAX_RESTARTS_WITHOUT_LIMIT => break,
+            Step::Full => {
+                iterations += search.iterations;
+                generated += search.store.len() as u64;
+                restarts += 1;
+                search = new_search(opts.seed.wrapping_add(restarts));
+                continue;
+            }
+        }
+        if let Some(configs) = search.take_improvement() {
+            let paths = paths_of(&configs);
+            let cost = soc(&paths);
+            best.offer(paths, cost, started.elapsed().as_secs_f64());
+            break;
+        }
+    }
+    if best.history.is_empty() {
+        stats.expanded = iterations + search.iterations;
+        stats.generated = generated + search.store.len() as u64;
+        let lower_bound = stats.lower_bound;
+        return finish(stats, NoPlanReason::TimeLimit { lower_bound });
+    }
+    let first = best.history[0];
+    let first_iterations = iterations + search.iterations;
+    // Phase 2: improve.
+    let mut refiner = refine::Refiner::new(&graph, &dist, semantics, best.paths.clone(), opts.seed);
+    let mut rounds = 0u64;
+    let mut stop = "time_limit";
+    if config.anytime {
+        loop {
+            if deadline.is_none() && rounds >= config.rounds_without_limit {
+                stop = "rounds";
+                break;
+            }
+            if expired() {
+                break;
+            }
+            if searching {
+                for _ in 0..SEARCH_STEPS_PER_ROUND {
+                    match search.step() {
+                        Step::Searching => {}
+                        Step::Exhausted | Step::Full => {
+                            searching = false;
+                            break;
+                        }
+                    }
+                }
+                if let Some(configs) = search.take_improvement() {
+                    let paths = paths_of(&configs);
+                    let cost = soc(&paths);
+                    if best.offer(paths, cost, started.elapsed().as_secs_f64()) {
+                        refiner =
+                            refine::Refiner::new(&graph, &dist, semantics, best.paths.clone(), opts.seed + rounds);
+                    }
+                }
+            }
+            rounds += 1;
+            if refiner.round(deadline) && refiner.total() < best.cost {
+                best.offer(refiner.paths.clone(), refiner.total(), started.elapsed().as_secs_f64());
+            }
+        }
+    } else {
+        stop = "first_plan";
+    }
+    stats.expanded = iterations + search.iterations;
+    stats.generated = generated + search.store.len() as u64;
+    (stats.low_level_expanded, stats.low_level_calls) = refiner.low_level();
+    stats.time_s = started.elapsed().as_secs_f64();
+    let mut json = serde_json::Map::new();
+    json.insert("optimal".into(), false.into());
+    json.insert("expanded".into(), stats.expanded.into());
+    json.insert("generated".into(), stats.generated.into());
+    json.insert("low_level_expanded".into(), stats.low_level_expanded.into());
+    json.insert("low_level_calls".into(), stats.low_level_calls.into());
+    json.insert("time_s".into(), stats.time_s.into());
+    json.insert("lower_bound".into(), stats.lower_bound.into());
+    json.insert("first_plan_s".into(), first.0.into());
+    json.insert("first_cost".into(), first.1.into());
+    json.insert("cost_over_time".into(), best.history.iter().map(|&(t, c)| serde_json::json!([t, c])).collect());
+    json.insert("refine_rounds".into(), refiner.rounds.into());
+    json.insert("refine_accepted".into(), refiner.accepted.into());
+    json.insert("first_plan_iterations".into(), first_iterations.into());
+    json.insert("restarts".into(), restarts.into());
+    json.insert("stopped_by".into(), stop.into());
+    let plan = make_plan(instance, &best.paths, semantics, opts.seed, json);
+    SolveOutcome::Solved { plan, cost: best.cost, stats }
+}
+
+fn make_plan(
+    instance: &Instance,
+    paths: &[Vec<VertexId>],
+    semantics: Semantics,
+    seed: u64,
+    stats: serde_json::Map<String, serde_json::Value>,
+) -> Plan {
+    let grid = &instance.grid;
+    let mut plan = Plan {
+        paths: instance
+            .agents
+            .iter()
+            .zip(paths)
+            .map(|(a, p)| AgentPath { name: Some(a.name.clone()), cells: p.iter().map(|&v| grid.cell(v)).collect() })
+            .collect(),
+        semantics: Some(semantics),
+        objective: Some("soc".to_string()),
+        ..Plan::default()
+    };
+    plan.stated_cost = Some(soc(paths));
+    plan.stated_makespan = Some(paths.iter().map(|p| p.len() as u64 - 1).max().unwrap_or(0));
+    plan.solver =
+        Some(SolverInfo { name: "lacam".to_string(), version: ozomapf_core::VERSION.to_string(), seed, stats });
+    plan
+}

@@ -184,6 +184,7 @@ def solve(
     heuristic: str = "cg",
     targets: bool = True,
     symmetry: bool = True,
+    solver: str = "cbs",
 ) -> SolveOutcome: ...
 def optimal_cost_brute_force(
     instance: Instance, semantics: str = "standard", max_states: int = 1000000

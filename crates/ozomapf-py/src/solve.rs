@@ -99,11 +99,12 @@ pub(crate) fn outcome_to_py(py: Python<'_>, outcome: SolveOutcome) -> PyResult<P
 /// w >= 1 (a plan within w of the lower bound it reports; 1: optimal), `objective` (`soc` or
 /// `makespan`), `k_robust` K (no two agents at one vertex within K steps), `heuristic` (`cg`,
 /// `wdg` or `zero`), `targets` (target reasoning) and `symmetry` (rectangle and corridor
-/// reasoning).
+/// reasoning). `solver = "lacam"` runs the anytime LaCAM* instead (sum of costs, the best plan by
+/// the time limit, not proven optimal; it takes none of the CBS options).
 #[pyfunction]
 #[pyo3(signature = (
     instance, semantics = "standard", time_limit_s = None, seed = 0, *, suboptimality = 1.0, objective = "soc",
-    k_robust = 0, heuristic = "cg", targets = true, symmetry = true
+    k_robust = 0, heuristic = "cg", targets = true, symmetry = true, solver = "cbs"
 ))]
 #[allow(clippy::too_many_arguments)]
 fn solve(
@@ -118,7 +119,21 @@ fn solve(
     heuristic: &str,
     targets: bool,
     symmetry: bool,
+    solver: &str,
 ) -> PyResult<PySolveOutcome> {
+    match solver {
+        "cbs" => {}
+        "lacam" => {
+            if suboptimality != 1.0 || objective != "soc" || k_robust != 0 {
+                return Err(value_error("the lacam solver takes no suboptimality, objective or k_robust".to_string()));
+            }
+            let opts = SolveOptions { semantics: crate::model::semantics(semantics)?, time_limit: time_limit(time_limit_s)?, seed };
+            let config = ozomapf_solve::lacam::LacamConfig::default();
+            let outcome = py.detach(|| ozomapf_solve::lacam::solve(&instance.inner, &opts, &config));
+            return outcome_to_py(py, outcome);
+        }
+        other => return Err(value_error(format!("unknown solver '{other}' (expected cbs or lacam)"))),
+    }
     if !(suboptimality.is_finite() && suboptimality >= 1.0) {
         return Err(value_error(format!("the suboptimality must be a number >= 1, not {suboptimality}")));
     }

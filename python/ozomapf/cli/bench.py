@@ -100,10 +100,11 @@ def add_solver_options(p: argparse.ArgumentParser) -> None:
     """The solver options ``solve`` and ``bench`` share."""
     p.add_argument(
         "--solver",
-        choices=sorted(SOLVERS),
+        choices=sorted([*SOLVERS, "lacam"]),
         default="cbs",
         help="cbs: CBS with the CG heuristic, target, rectangle and corridor reasoning (default); cbs-wdg: with "
-        "the WDG heuristic; icbs: plain ICBS (no heuristic, no target, rectangle or corridor reasoning)",
+        "the WDG heuristic; icbs: plain ICBS (no heuristic, no target, rectangle or corridor reasoning); lacam: "
+        "anytime LaCAM* for large swarms, the best plan by --time-limit, not proven optimal",
     )
     p.add_argument(
         "--suboptimality",
@@ -142,6 +143,12 @@ def solve_instance(
             suboptimality=suboptimality,
             objective=objective,
             k_robust=k_robust,
+        )
+    if solver == "lacam":
+        if suboptimality != 1.0 or objective != "soc" or k_robust:
+            raise CliError("--solver lacam takes none of --suboptimality, --objective, --k-robust")
+        return ozomapf.run_solver(
+            lambda: _core.solve(instance, semantics, time_limit, seed, solver="lacam"), instance, semantics, time_limit
         )
     heuristic, targets, symmetry = SOLVERS[solver]
     return ozomapf.run_solver(

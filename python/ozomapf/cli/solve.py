@@ -116,6 +116,12 @@ def run(args: argparse.Namespace) -> int:
     name = solver["name"] if solver else "solver"
     where = f" -> {args.output}" if args.output and args.output != "-" else ""
     bound = f", lower bound {result.lower_bound} (w = {args.suboptimality:g})" if args.suboptimality > 1.0 else ""
+    if solver and solver["stats"].get("optimal") is False:
+        s = solver["stats"]
+        bound = (
+            f", not proven optimal, lower bound {s.get('lower_bound', 0)}, first plan {s.get('first_cost')} "
+            f"after {s.get('first_plan_s', 0.0):.3f} s"
+        )
     note(
         f"{name} ({args.semantics}): {len(instance.agents)} agents, sum-of-costs {check.soc}, "
         f"makespan {check.makespan}, {stats.get('time_s', 0.0):.3f} s, {stats.get('expanded', 0)} nodes"

@@ -57,8 +57,10 @@ impl Default for LacamConfig {
 /// Without a time limit: fresh starts at the memory budget before the search gives up.
 const MAX_RESTARTS_WITHOUT_LIMIT: u64 = 16;
 
-/// LaCAM* iterations between two refinement rounds.
-const SEARCH_STEPS_PER_ROUND: u32 = 20;
+/// LaCAM* iterations between two refinement rounds, times the number of agents (an iteration
+/// costs about as much as the agents; the refinement gains more per unit of time on large
+/// instances).
+const SEARCH_WORK_PER_ROUND: usize = 2000;
 
 /// Exact distances to each agent's goal (found as asked for, [`Heuristics`]).
 pub struct Dist<'a> {
@@ -206,7 +208,7 @@ pub fn solve(instance: &Instance, opts: &SolveOptions, config: &LacamConfig) -> 
                 break;
             }
             if searching {
-                for _ in 0..SEARCH_STEPS_PER_ROUND {
+                for _ in 0..(SEARCH_WORK_PER_ROUND / starts.len()).max(1) {
                     match search.step() {
                         Step::Searching => {}
                         Step::Exhausted | Step::Full => {

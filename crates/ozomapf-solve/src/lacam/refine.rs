@@ -17,6 +17,8 @@ use std::time::Instant;
 
 /// Largest neighbourhood.
 const MAX_GROUP: usize = 30;
+/// Expansions a replanning may take, per vertex of the map (then the round is given up).
+const EXPANSIONS_PER_VERTEX: u64 = 4;
 
 pub struct Refiner<'a> {
     graph: &'a StateGraph,
@@ -97,6 +99,7 @@ impl<'a> Refiner<'a> {
                 start: self.paths[a][0],
                 goal: *self.paths[a].last().expect("paths are not empty"),
                 max_arrival: budget.min(u32::MAX as u64 - 1) as u32,
+                max_expansions: (self.graph.num_vertices() as u64 * EXPANSIONS_PER_VERTEX).max(10_000),
                 semantics: self.semantics,
                 deadline,
                 graph: self.graph,

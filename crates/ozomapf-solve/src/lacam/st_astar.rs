@@ -30,6 +30,8 @@ pub struct Query<'q> {
     pub goal: VertexId,
     /// The latest arrival accepted.
     pub max_arrival: u32,
+    /// Give up after this many expansions (a path boxed in by others' waits is not worth it).
+    pub max_expansions: u64,
     pub semantics: Semantics,
     pub deadline: Option<Instant>,
     pub graph: &'q StateGraph,
@@ -66,13 +68,16 @@ impl SpaceTimeAstar {
         self.nodes.push((q.start, 0, u32::MAX));
         self.seen.insert((q.start as u64) << 32);
         self.open.push((Reverse(h0.max(free_from)), Reverse(h0), 0, 0));
+        let budget_end = self.expanded + q.max_expansions;
         while let Some((.., id)) = self.open.pop() {
             let (v, t, _) = self.nodes[id as usize];
             if v == q.goal && t >= free_from {
                 return Some(self.path(id));
             }
             self.expanded += 1;
-            if self.expanded % 1024 == 0 && q.deadline.is_some_and(|d| Instant::now() >= d) {
+            if self.expanded >= budget_end
+                || (self.expanded % 1024 == 0 && q.deadline.is_some_and(|d| Instant::now() >= d))
+            {
                 return None;
             }
             let succ = q.graph.successors(v);

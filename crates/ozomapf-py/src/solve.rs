@@ -127,7 +127,11 @@ fn solve(
             if suboptimality != 1.0 || objective != "soc" || k_robust != 0 {
                 return Err(value_error("the lacam solver takes no suboptimality, objective or k_robust".to_string()));
             }
-            let opts = SolveOptions { semantics: crate::model::semantics(semantics)?, time_limit: time_limit(time_limit_s)?, seed };
+            let opts = SolveOptions {
+                semantics: crate::model::semantics(semantics)?,
+                time_limit: time_limit(time_limit_s)?,
+                seed,
+            };
             let config = ozomapf_solve::lacam::LacamConfig::default();
             let outcome = py.detach(|| ozomapf_solve::lacam::solve(&instance.inner, &opts, &config));
             return outcome_to_py(py, outcome);

@@ -172,10 +172,13 @@ impl<'a> Pibt<'a> {
     fn swap_partner(&self, i: u32, best: VertexId, from: &[VertexId], to: &[VertexId]) -> u32 {
         let v = from[i as usize];
         let j = self.occ_now[best as usize];
-        if j != NONE && j != i && to[j as usize] == NONE && self.must_swap(i, j, v, from[j as usize]) {
-            if self.can_swap(from[j as usize], v) {
-                return j;
-            }
+        if j != NONE
+            && j != i
+            && to[j as usize] == NONE
+            && self.must_swap(i, j, v, from[j as usize])
+            && self.can_swap(from[j as usize], v)
+        {
+            return j;
         }
         if best != v {
             for &u in self.graph.successors(v) {

@@ -78,7 +78,7 @@ impl<'a> Refiner<'a> {
         self.rounds += 1;
         let n = self.paths.len();
         let size = (1 + self.rng.below(MAX_GROUP)).min((n / 4).max(1));
-        let mut group = if self.rounds % 2 == 0 { self.agent_group(size) } else { Vec::new() };
+        let mut group = if self.rounds.is_multiple_of(2) { self.agent_group(size) } else { Vec::new() };
         if group.is_empty() {
             group = self.random_group(size);
         }

@@ -76,7 +76,7 @@ impl SpaceTimeAstar {
             }
             self.expanded += 1;
             if self.expanded >= budget_end
-                || (self.expanded % 1024 == 0 && q.deadline.is_some_and(|d| Instant::now() >= d))
+                || (self.expanded.is_multiple_of(1024) && q.deadline.is_some_and(|d| Instant::now() >= d))
             {
                 return None;
             }

@@ -117,7 +117,7 @@ fn soc(paths: &[Vec<VertexId>]) -> u64 {
 /// found by then, [`NoPlanReason::Infeasible`] when an agent cannot reach its goal or the search
 /// ran out of configurations without a plan (LaCAM is complete: then there is none). A search
 /// that keeps filling its memory budget (`config.memory_limit_mib`) before a plan starts afresh
-/// until the time limit; without one it gives up after [`MAX_RESTARTS_WITHOUT_LIMIT`] starts
+/// until the time limit; without one it gives up after `MAX_RESTARTS_WITHOUT_LIMIT` starts
 /// (reported as [`NoPlanReason::TimeLimit`]: [`NoPlanReason`] has no memory reason).
 pub fn solve(instance: &Instance, opts: &SolveOptions, config: &LacamConfig) -> SolveOutcome {
     let started = Instant::now();

@@ -188,6 +188,7 @@ def solve(
     targets: bool = True,
     symmetry: bool = True,
     memory_limit_mib: int = ...,
+    solver: str = "cbs",
 ) -> SolveOutcome: ...
 def optimal_cost_brute_force(
     instance: Instance, semantics: str = "standard", max_states: int = 1000000

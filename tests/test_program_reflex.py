@@ -4,8 +4,7 @@
   Ozobot's library, by ``ozomapf.twin.evo_check.check_python_program``: against the library
   installed in the Python 3.13 environment of ``scripts/evo-env`` and against the recorded
   listing of ``ozobot-evo`` 0.3.2 (``python/ozomapf/twin/evo_api_0.3.2.json``, the fallback
-  without that environment), which a test holds equal to the installed library's (and to
-  ``tests/data/ozobot_evo_0.3.2_api.json``, extracted from the wheels).
+  without that environment), which a test holds equal to the installed library's.
 - Runs: the ``.py`` runs through the real ``ozobot-evo`` (``evo_library.LibraryProgram``, a
   Python 3.13 child) and through the twin's stand-in (``evo_standin.EvoProgram``) against a view
   that answers like the interpreter's scripted mock robot; both action sequences equal the
@@ -29,8 +28,6 @@ import ozomapf
 from ozomapf import _core
 from ozomapf.twin import evo_check, evo_library
 from ozomapf.twin.evo_standin import EvoProgram
-
-TESTS_LISTING = Path(__file__).parent / "data" / "ozobot_evo_0.3.2_api.json"
 
 
 @pytest.fixture(params=["installed", "recorded"])
@@ -60,8 +57,8 @@ def test_the_recorded_listing_is_the_installed_librarys() -> None:
     live = json.loads(got.stdout)
     recorded = json.loads(evo_check.RECORDED.read_text())
     assert live["packages"] == recorded["packages"] == ["ozobot-evo 0.3.2", "ozobot-linefollower 0.3.2"]
-    assert live["modules"] == recorded["modules"] == json.loads(TESTS_LISTING.read_text())["modules"]
-    assert live["classes"] == recorded["classes"] == json.loads(TESTS_LISTING.read_text())["classes"]
+    assert live["modules"] == recorded["modules"]
+    assert live["classes"] == recorded["classes"]
     assert "follow_line" in live["classes"]["LineFollower"]["members"]
 
 

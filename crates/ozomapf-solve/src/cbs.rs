@@ -474,9 +474,9 @@ pub(crate) struct PlanInfo<'c> {
 /// The plan of `paths` (states of a motion model; `vertex_of` projects a state onto its tile),
 /// with `headings` where the model has them: named after the agents, trailing goal waits trimmed,
 /// stated cost and makespan and solver info set.
-pub(crate) fn make_plan(
+pub(crate) fn make_plan<P: AsRef<[StateId]>>(
     instance: &Instance,
-    paths: &[Path],
+    paths: &[P],
     vertex_of: impl Fn(StateId) -> VertexId,
     headings: Option<Vec<Vec<ozomapf_core::Dir>>>,
     info: PlanInfo<'_>,
@@ -489,7 +489,7 @@ pub(crate) fn make_plan(
             .zip(paths)
             .map(|(a, p)| AgentPath {
                 name: Some(a.name.clone()),
-                cells: p.iter().map(|&s| grid.cell(vertex_of(s))).collect(),
+                cells: p.as_ref().iter().map(|&s| grid.cell(vertex_of(s))).collect(),
             })
             .collect(),
         headings,
@@ -499,7 +499,7 @@ pub(crate) fn make_plan(
     };
     plan.trim();
     plan.stated_cost = Some(Objective::Soc.of(paths));
-    plan.stated_makespan = Some(paths.iter().map(|p| cost_of(p)).max().unwrap_or(0));
+    plan.stated_makespan = Some(paths.iter().map(|p| cost_of(p.as_ref())).max().unwrap_or(0));
     plan.solver = Some(SolverInfo {
         name: info.solver.to_string(),
         version: ozomapf_core::VERSION.to_string(),

@@ -31,7 +31,7 @@ pub mod st_astar;
 use crate::heuristics::Heuristics;
 use crate::outcome::{NoPlanReason, SolveOptions, SolveOutcome, SolveStats};
 use crate::state_graph::StateGraph;
-use ozomapf_core::{AgentPath, Instance, Plan, Semantics, SolverInfo, VertexId};
+use ozomapf_core::{Instance, VertexId};
 use search::{Search, Step};
 use std::time::Instant;
 
@@ -269,32 +269,10 @@ pub fn solve(instance: &Instance, opts: &SolveOptions, config: &LacamConfig) -> 
     json.insert("first_plan_iterations".into(), first_iterations.into());
     json.insert("restarts".into(), restarts.into());
     json.insert("stopped_by".into(), stop.into());
-    let plan = make_plan(instance, &best.paths, semantics, opts.seed, json);
+    // The plan as CBS writes one (named after the agents, trailing goal waits trimmed, stated
+    // cost and makespan, solver info), with LaCAM's stats.
+    let config = crate::CbsConfig::default();
+    let info = crate::cbs::PlanInfo { semantics, config: &config, solver: "lacam", seed: opts.seed, stats: json };
+    let plan = crate::cbs::make_plan(instance, &best.paths, |v| v, None, info);
     SolveOutcome::Solved { plan, cost: best.cost, stats }
-}
-
-fn make_plan(
-    instance: &Instance,
-    paths: &[Vec<VertexId>],
-    semantics: Semantics,
-    seed: u64,
-    stats: serde_json::Map<String, serde_json::Value>,
-) -> Plan {
-    let grid = &instance.grid;
-    let mut plan = Plan {
-        paths: instance
-            .agents
-            .iter()
-            .zip(paths)
-            .map(|(a, p)| AgentPath { name: Some(a.name.clone()), cells: p.iter().map(|&v| grid.cell(v)).collect() })
-            .collect(),
-        semantics: Some(semantics),
-        objective: Some("soc".to_string()),
-        ..Plan::default()
-    };
-    plan.stated_cost = Some(soc(paths));
-    plan.stated_makespan = Some(paths.iter().map(|p| p.len() as u64 - 1).max().unwrap_or(0));
-    plan.solver =
-        Some(SolverInfo { name: "lacam".to_string(), version: ozomapf_core::VERSION.to_string(), seed, stats });
-    plan
 }

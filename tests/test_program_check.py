@@ -25,9 +25,10 @@ def test_reflex_files_pass_check(cli: Callable[..., Result], tmp_path: Path, pre
     assert "no problems" in r.err
 
 
-@pytest.mark.parametrize("name", ["snake", "ordering"])
-def test_primitive_files_pass_check(cli: Callable[..., Result], tmp_path: Path, name: str) -> None:
-    made = cli("program", "primitives", name, "--semantics", "m2u", "-o", tmp_path)
+@pytest.mark.parametrize("semantics", ["standard", "m2u"])
+@pytest.mark.parametrize("name", ["snake", "rotation", "swap", "ordering"])
+def test_primitive_files_pass_check(cli: Callable[..., Result], tmp_path: Path, name: str, semantics: str) -> None:
+    made = cli("program", "primitives", name, "--semantics", semantics, "-o", tmp_path)
     assert made.code == 0, made.err
     files = sorted(tmp_path.glob("*.ozocode"))
     assert files

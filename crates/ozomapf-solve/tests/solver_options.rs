@@ -171,8 +171,10 @@ fn memory_budget_stops_the_search() {
     let sic = inst.sum_of_individual_costs().expect("reachable");
     let config = CbsConfig { memory_limit_mib: Some(1), ..budgeted() };
     let out = solve_with(&inst, &opts(Semantics::Standard), &config);
-    let lb = timed_out(&out).expect("stopped by the budget");
-    let SolveOutcome::NoPlan { stats, .. } = &out else { unreachable!() };
-    // The memory budget, not the node budget, stopped it.
-    assert!(lb >= sic && stats.expanded < BUDGET, "{lb} {stats:?}");
+    // The memory budget, not the node budget, stopped it, and says so.
+    let SolveOutcome::NoPlan { reason: ozomapf_solve::NoPlanReason::MemoryLimit { lower_bound: lb }, stats } = &out
+    else {
+        panic!("a 1 MiB budget must stop the search as a memory limit: {out:?}")
+    };
+    assert!(*lb >= sic && stats.expanded < BUDGET, "{lb} {stats:?}");
 }

@@ -251,7 +251,8 @@ def test_clients_that_go_away_mid_answer(server: ServerProcess) -> None:
     half_body = b"POST /api/solve HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Type: application/json\r\n"
     _reset(raw_connection(server.address, half_body + b"Content-Length: 1000\r\n\r\n{"))
     solved = post(server.base_url, "/api/solve", {"toml": SNAKE_TOML})  # the server still solves
-    assert solved.status == 200 and solved.json()["cost"] == ozomapf.solve(ozomapf.load_instance("snake"), "m2u").cost
+    assert solved.status == 200
+    assert solved.json()["cost"] == ozomapf.solve(ozomapf.load_instance("snake"), "m2u").cost
     assert_healthy(server)
 
 

@@ -82,8 +82,9 @@ def test_the_page_draws_the_simulated_robots(browser: Any) -> None:
                 for x, y in body_points(page, s, radius):
                     a, b = img.getpixel((x, y)), ref.getpixel((x, y))
                     assert isinstance(a, tuple) and isinstance(b, tuple)
-                    # The body's translucent grey darkens whatever lies under it.
-                    assert sum(a) < sum(b) - 60, (t, i, (x, y), a, b)
+                    # The body's translucent grey shows over whatever lies under it (darker over
+                    # white and black, greyer over a pure red or blue piece).
+                    assert max(abs(p - q) for p, q in zip(a, b, strict=True)) > 20, (t, i, (x, y), a, b)
         # Seeking moves the drawn robots: at t = 9.5 nothing is drawn where robot 0 was at 2.0.
         s0 = sample_at(run.trace, 0, 2.0)
         s1 = sample_at(run.trace, 0, 9.5)

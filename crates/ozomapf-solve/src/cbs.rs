@@ -440,7 +440,9 @@ pub(crate) fn search_motion(
     Searched::NoPlan(outcome)
 }
 
-pub(crate) fn stats_json(s: &SolveStats) -> serde_json::Map<String, serde_json::Value> {
+/// The statistics every search reports in a plan's solver info: nodes, low-level work, time and
+/// the lower bound.
+pub(crate) fn search_stats_json(s: &SolveStats) -> serde_json::Map<String, serde_json::Value> {
     let mut m = serde_json::Map::new();
     m.insert("expanded".into(), s.expanded.into());
     m.insert("generated".into(), s.generated.into());
@@ -448,6 +450,12 @@ pub(crate) fn stats_json(s: &SolveStats) -> serde_json::Map<String, serde_json::
     m.insert("low_level_calls".into(), s.low_level_calls.into());
     m.insert("time_s".into(), s.time_s.into());
     m.insert("lower_bound".into(), s.lower_bound.into());
+    m
+}
+
+/// [`search_stats_json`] with CBS's symmetry-reasoning splits.
+pub(crate) fn stats_json(s: &SolveStats) -> serde_json::Map<String, serde_json::Value> {
+    let mut m = search_stats_json(s);
     m.insert("rectangle_splits".into(), s.rectangle_splits.into());
     m.insert("corridor_splits".into(), s.corridor_splits.into());
     m
@@ -846,11 +854,7 @@ impl<'s, 'a> Cbs<'s, 'a> {
     /// Whether the estimated memory (the tree's, and the distance tables' as last measured;
     /// `refresh` measures them again, an O(agents) walk) has reached the budget.
     fn over_budget(&mut self, refresh: bool) -> bool {
-        let Some(limit) = self.byte_limit else { return false };
-        if refresh {
-            self.heur_bytes = self.sh.heur.heap_bytes();
-        }
-        self.bytes + self.heur_bytes >= limit
+        self.sh.heur.budget_spent(self.byte_limit, self.bytes, &mut self.heur_bytes, refresh)
     }
 
     /// Loads local agent `agent`'s constraints at node `id` (its base ones at `ROOT`) into

@@ -53,6 +53,17 @@ impl Heuristics {
         self.to_goal.iter().map(|t| t.borrow().heap_bytes()).sum()
     }
 
+    /// A search's memory budget check: whether `tree_bytes` and these tables' bytes as last
+    /// measured into `measured` (`refresh` measures them again, an O(agents) walk) reach
+    /// `limit`; never with no limit.
+    pub fn budget_spent(&self, limit: Option<u64>, tree_bytes: u64, measured: &mut u64, refresh: bool) -> bool {
+        let Some(limit) = limit else { return false };
+        if refresh {
+            *measured = self.heap_bytes();
+        }
+        tree_bytes + *measured >= limit
+    }
+
     /// Agent `agent`'s distances to its goal (borrow it mutably to ask: asking may extend it).
     pub fn to_goal(&self, agent: usize) -> &RefCell<ToGoal> {
         &self.to_goal[agent]

@@ -307,11 +307,7 @@ impl Eecbs<'_> {
     /// Whether the estimated memory (the tree's, and the distance tables' as last measured;
     /// `refresh` measures them again, an O(agents) walk) has reached the budget.
     fn over_budget(&mut self, refresh: bool) -> bool {
-        let Some(limit) = self.byte_limit else { return false };
-        if refresh {
-            self.heur_bytes = self.heur.heap_bytes();
-        }
-        self.bytes + self.heur_bytes >= limit
+        self.heur.budget_spent(self.byte_limit, self.bytes, &mut self.heur_bytes, refresh)
     }
 
     fn make_plan(&self, paths: &[Path], seed: u64, stats: &SolveStats) -> Plan {

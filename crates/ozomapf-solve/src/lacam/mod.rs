@@ -253,14 +253,8 @@ pub fn solve(instance: &Instance, opts: &SolveOptions, config: &LacamConfig) -> 
     stats.generated = generated + search.store.len() as u64;
     (stats.low_level_expanded, stats.low_level_calls) = refiner.low_level();
     stats.time_s = started.elapsed().as_secs_f64();
-    let mut json = serde_json::Map::new();
+    let mut json = crate::cbs::search_stats_json(&stats);
     json.insert("optimal".into(), false.into());
-    json.insert("expanded".into(), stats.expanded.into());
-    json.insert("generated".into(), stats.generated.into());
-    json.insert("low_level_expanded".into(), stats.low_level_expanded.into());
-    json.insert("low_level_calls".into(), stats.low_level_calls.into());
-    json.insert("time_s".into(), stats.time_s.into());
-    json.insert("lower_bound".into(), stats.lower_bound.into());
     json.insert("first_plan_s".into(), first.0.into());
     json.insert("first_cost".into(), first.1.into());
     json.insert("cost_over_time".into(), best.history.iter().map(|&(t, c)| serde_json::json!([t, c])).collect());

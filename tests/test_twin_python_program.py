@@ -23,7 +23,6 @@ import pytest
 import ozomapf
 from ozomapf import _core, twin
 from ozomapf.twin import evo_library
-from ozomapf.twin.evo_names import with_robot_name
 from ozomapf.twin.evo_standin import EvoProgram, ProgramError
 from ozomapf.twin.plans import compile_plan
 
@@ -75,7 +74,7 @@ def test_the_stand_in_gives_the_same_run_and_says_it_is_the_stand_in(monkeypatch
 def test_each_robot_opens_its_name_through_the_web_driver() -> None:
     python = _evo_python()
     show = _show("ordering", "standard")
-    py = with_robot_name(_core.reflex_program("py"), "Evo 7")
+    py = _core.reflex_program("py", robot_name="Evo 7")
     simulate_show = _core.simulate_show_controlled
     with evo_library.python_controllers(py, "reflex.py", 3) as (controllers, runtime):
         assert runtime == evo_library.runtime_name() and str(python) in runtime

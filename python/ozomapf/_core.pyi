@@ -274,6 +274,7 @@ def reflex_program(
     preset: str | None = None,
     wait_for_flash: bool = False,
     wheel_track_mm: float = 23.0,
+    robot_name: str | None = None,
 ) -> str: ...
 def primitive_programs(
     instance: Instance, plan: Plan, timing_toml: str | None = None, format: str = "ozocode"

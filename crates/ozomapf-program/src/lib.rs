@@ -65,7 +65,7 @@ pub use model::{Branch, ColorSource, CompareOp, Condition, Direction, ExitMode, 
 pub use ozocode_read::{read_ozocode, ReadError, ReadErrorKind};
 pub use ozocode_write::write_ozocode;
 pub use primitives::{primitive_programs, AgentProgram, PrimitiveProfile, StartSignal};
-pub use python_write::{write_python, PythonOptions};
+pub use python_write::{write_python, write_python_for, PythonOptions, DEFAULT_ROBOT_NAME};
 pub use speed_table::SpeedTable;
 pub use vm::{compile, BlockRef, CompileError, Event};
 pub use workspace::Workspace;

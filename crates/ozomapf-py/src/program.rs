@@ -21,8 +21,8 @@ use ozomapf_core::rotation::{heading_name, parse_heading, validate_rotations_fro
 use ozomapf_core::Dir;
 use ozomapf_program::primitives::{primitive_programs as make_programs, PrimitiveProfile};
 use ozomapf_program::{
-    check_ozocode as check_file, read_ozocode, reflex, write_ozocode, write_python, Action, Color, Direction,
-    Interpreter, Program, PythonOptions, Robot, SpeedTable,
+    check_ozocode as check_file, read_ozocode, reflex, write_ozocode, write_python_for, Action, Color, Direction,
+    Interpreter, Program, PythonOptions, Robot, SpeedTable, DEFAULT_ROBOT_NAME,
 };
 use ozomapf_show::{Profile, PRESETS};
 use ozomapf_solve::rotation::{solve_rotations as solve_rot, StartHeadings};
@@ -38,25 +38,36 @@ fn show_profile(profile_toml: Option<&str>, preset: Option<&str>) -> PyResult<Pr
     }
 }
 
-fn text_of(program: &Program, format: &str, options: &PythonOptions) -> PyResult<String> {
+/// The program as `.ozocode` or as Ozobot Python opening the robot `robot_name` (the writer's
+/// default name when `None`).
+fn text_of(program: &Program, format: &str, options: &PythonOptions, robot_name: Option<&str>) -> PyResult<String> {
+    if robot_name.is_some_and(|n| n.trim().is_empty()) {
+        return Err(value_error("a robot name must not be empty".to_string()));
+    }
     match format {
         "ozocode" => Ok(write_ozocode(program)),
-        "py" | "python" => write_python(program, options).map_err(|e| value_error(e.to_string())),
+        "py" | "python" => write_python_for(program, options, robot_name.unwrap_or(DEFAULT_ROBOT_NAME))
+            .map_err(|e| value_error(e.to_string())),
         other => Err(value_error(format!("unknown program format '{other}' (expected ozocode or py)"))),
     }
 }
 
 /// The paper's reflex program with the profile's speed table (red, black, blue, other), as
 /// `.ozocode` (`format="ozocode"`) or Ozobot Python (`format="py"`). With `wait_for_flash` it
-/// first waits until the surface turns red (the display's start flash).
+/// first waits until the surface turns red (the display's start flash). The Python form opens
+/// the robot `robot_name` (default: the writer's `Evo`).
 #[pyfunction]
-#[pyo3(signature = (format = "ozocode", profile_toml = None, preset = None, wait_for_flash = false, wheel_track_mm = 23.0))]
+#[pyo3(signature = (
+    format = "ozocode", profile_toml = None, preset = None, wait_for_flash = false, wheel_track_mm = 23.0,
+    robot_name = None
+))]
 fn reflex_program(
     format: &str,
     profile_toml: Option<&str>,
     preset: Option<&str>,
     wait_for_flash: bool,
     wheel_track_mm: f64,
+    robot_name: Option<&str>,
 ) -> PyResult<String> {
     let p = show_profile(profile_toml, preset)?;
     let r = &p.robot;
@@ -79,7 +90,7 @@ fn reflex_program(
             ),
         ],
     };
-    text_of(&program, format, &options)
+    text_of(&program, format, &options, robot_name)
 }
 
 fn timing(timing_toml: Option<&str>) -> PyResult<PrimitiveProfile> {
@@ -90,8 +101,9 @@ fn timing(timing_toml: Option<&str>) -> PyResult<PrimitiveProfile> {
 }
 
 /// Per robot, `(agent name, program text)` of its primitive program (docs/programs.md), in
-/// instance order. `timing_toml`: the timing profile (default Table 1). A plan that is not a
-/// rotation plan raises `ValueError` naming the agent and step.
+/// instance order; the Python form opens the robot named after its agent. `timing_toml`: the
+/// timing profile (default Table 1). A plan that is not a rotation plan raises `ValueError`
+/// naming the agent and step.
 #[pyfunction]
 #[pyo3(signature = (instance, plan, timing_toml = None, format = "ozocode"))]
 fn primitive_programs(
@@ -113,7 +125,8 @@ fn primitive_programs(
                 ap.start,
                 heading_name(ap.heading)
             )];
-            Ok((ap.name, text_of(&ap.program, format, &o)?))
+            let text = text_of(&ap.program, format, &o, Some(&ap.name))?;
+            Ok((ap.name, text))
         })
         .collect()
 }

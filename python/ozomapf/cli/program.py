@@ -181,15 +181,14 @@ def run_reflex(args: argparse.Namespace) -> int:
             raise CliError(f"{args.output}: expected a .ozocode or .py file name (or give --format)")
         fmt = suffix[1:]
     profile_toml = _read(args.profile) if args.profile else None
-    try:
-        text = _core.reflex_program(fmt, profile_toml, args.preset, args.wait_for_flash)
-    except ValueError as e:
-        raise CliError(str(e)) from None
     if args.robot_name and fmt != "py":
         raise CliError("--robot-name is for the .py form (an .ozocode program runs on the robot it is loaded onto)")
     try:
         files = evo_names.file_per_robot(args.output, args.robot_name or [evo_names.DEFAULT_ROBOT_NAME])
-        texts = [(evo_names.with_robot_name(text, n) if fmt == "py" else text, n, f) for n, f in files]
+        texts = [
+            (_core.reflex_program(fmt, profile_toml, args.preset, args.wait_for_flash, robot_name=n), n, f)
+            for n, f in files
+        ]
     except ValueError as e:
         raise CliError(str(e)) from None
     for robot_text, robot, path in texts:
@@ -238,7 +237,7 @@ def run_primitives(args: argparse.Namespace) -> int:
     out.mkdir(parents=True, exist_ok=True)
     for (name, text), (_, start, heading) in zip(programs, placements, strict=True):
         path = out / f"{re.sub(r'[^A-Za-z0-9._-]', '_', name)}.{args.format}"
-        write_output(str(path), evo_names.with_robot_name(text, name) if args.format == "py" else text)
+        write_output(str(path), text)
         note(f"{name}: start at ({start[0]},{start[1]}) facing {heading} -> {path}")
     return EXIT_OK
 

@@ -1,10 +1,10 @@
-"""The robot a Python program opens: ``ROBOT_NAME = "..."`` in the files ozomapf writes.
+"""One file per robot for the Python programs ozomapf writes.
 
 The editor's web runtime opens a robot by the name it has in the editor
 (``EvoHandle(name=ROBOT_NAME)``; ``ozobot-evo`` raises ``MissingRobotSelectorError`` without
-one). The writer (``crates/ozomapf-program/src/python_write.rs``) puts the name on a line of its
-own, ``ROBOT_NAME = "Evo"`` by default; :func:`with_robot_name` gives the same file for another
-robot, quoting the name as the writer does.
+one). The writer (``crates/ozomapf-program/src/python_write.rs``, through
+``_core.reflex_program(..., robot_name=)``) puts the name on a line of its own,
+``ROBOT_NAME = "Evo"`` by default.
 """
 
 from __future__ import annotations
@@ -14,30 +14,6 @@ from pathlib import Path
 
 #: The writer's default (``DEFAULT_ROBOT_NAME`` in python_write.rs).
 DEFAULT_ROBOT_NAME = "Evo"
-_LINE = re.compile(r'^ROBOT_NAME = "(?:[^"\\\n]|\\.)*"$', re.MULTILINE)
-
-
-def robot_name_line(name: str) -> str:
-    """``ROBOT_NAME = "name"``, quoted as python_write.rs's ``robot_name_line`` quotes it."""
-    out = []
-    for c in name:
-        if c in '"\\':
-            out.append("\\" + c)
-        elif ord(c) < 0x20 or c == "\x7f":
-            out.append(f"\\x{ord(c):02x}")
-        else:
-            out.append(c)
-    return f'ROBOT_NAME = "{"".join(out)}"'
-
-
-def with_robot_name(text: str, name: str) -> str:
-    """The program ``text`` (written by ozomapf) opening the robot ``name`` instead."""
-    if not name.strip():
-        raise ValueError("a robot name must not be empty")
-    found = _LINE.findall(text)
-    if len(found) != 1:
-        raise ValueError("not a program ozomapf wrote: no single ROBOT_NAME line")
-    return _LINE.sub(lambda _: robot_name_line(name), text)
 
 
 def file_per_robot(output: str, names: list[str]) -> list[tuple[str, str]]:

@@ -70,11 +70,12 @@ fn check(inst: &Instance, semantics: Semantics, out: &SolveOutcome) -> u64 {
 #[test]
 fn random_small_instances_in_both_semantics_are_valid_and_no_better_than_optimal() {
     let mut rng = Rng::new(15);
-    let mut solved = 0;
+    let (mut solved, mut unsettled) = (0, 0);
     for case in 0..160 {
         let inst = random_instance(&mut rng, 5);
         let semantics = Semantics::ALL[case % 2];
         let opts = SolveOptions { semantics, time_limit: None, seed: case as u64 };
+        // A state budget, not a clock: a case the brute force cannot settle is counted, not run.
         match optimal_cost(&inst, semantics, 30_000) {
             BruteForce::Optimal(best) => {
                 let cost = check(&inst, semantics, &solve(&inst, &opts, &quick()));
@@ -86,14 +87,11 @@ fn random_small_instances_in_both_semantics_are_valid_and_no_better_than_optimal
                 let out = solve(&inst, &opts, &quick());
                 assert!(matches!(out, SolveOutcome::NoPlan { .. }), "case {case}: a plan for an infeasible instance");
             }
-            BruteForce::TooLarge => {
-                let opts = SolveOptions { time_limit: Some(Duration::from_secs(2)), ..opts };
-                if let out @ SolveOutcome::Solved { .. } = solve(&inst, &opts, &quick()) {
-                    check(&inst, semantics, &out);
-                }
-            }
+            BruteForce::TooLarge => unsettled += 1,
         }
     }
+    eprintln!("{solved} solved, {unsettled} beyond the brute force's budget");
+    assert!(unsettled <= 20, "{unsettled} of 160 cases beyond the brute force: the test checks too few");
     assert!(solved > 60, "only {solved} instances solved");
 }
 

@@ -3,7 +3,14 @@
 //! outside this repository) beside it in the same run.
 //!
 //! `cargo run --release -p ozomapf-solve --example bench_lacam -- [--dir DIR] [--time-limit S]
-//!  [--semantics standard|m2u] [--seed N] [--lacam3 PATH/TO/main] [MAP_NAME ...]`
+//!  [--semantics standard|m2u] [--seed N] [--lacam3 PATH/TO/main] [--first-only] [MAP_NAME ...]`
+//!
+//! The column `cpu_s` is the CPU time (user and system, from `/proc/self/stat`; NaN elsewhere
+//! than Linux) the solve took, the measure that holds on a loaded machine where wall-clock times
+//! (`first_s`) stretch.
+//!
+//! `--first-only` stops at the first plan (`LacamConfig::anytime` off), so that the process's
+//! CPU time (`/usr/bin/time`) measures the way to it on a loaded machine.
 //!
 //! One row per map: agents, time to the first plan, its sum of costs, the sum of costs at the
 //! time limit, the lower bound (sum of distances); with `--lacam3`, lacam3's first-plan time
@@ -70,6 +77,21 @@ fn run_lacam3(bin: &str, inst: &Instance, map: &str, scen: &str, limit_s: f64) -
     Ok((first_ms / 1000.0, costs.sum_of_costs))
 }
 
+/// The process's CPU time so far (user + system), seconds; NaN when `/proc/self/stat` cannot
+/// be read.
+fn cpu_s() -> f64 {
+    let Ok(stat) = std::fs::read_to_string("/proc/self/stat") else { return f64::NAN };
+    // Fields after the command name (which is in parentheses): utime and stime are the 12th
+    // and 13th, in clock ticks (100 a second on Linux).
+    let rest = stat.rsplit_once(')').map_or("", |(_, r)| r);
+    let f: Vec<f64> = rest.split_whitespace().skip(11).take(2).filter_map(|x| x.parse().ok()).collect();
+    if f.len() == 2 {
+        (f[0] + f[1]) / 100.0
+    } else {
+        f64::NAN
+    }
+}
+
 fn run() -> Result<(), String> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let mut dir = "/work/shared/benchmarks/movingai".to_string();
@@ -78,6 +100,7 @@ fn run() -> Result<(), String> {
     let mut seed = 0u64;
     let mut lacam3: Option<String> = None;
     let mut names: Vec<String> = Vec::new();
+    let mut config = LacamConfig::default();
     let mut it = args.into_iter();
     while let Some(a) = it.next() {
         let mut val = |what: &str| it.next().ok_or(format!("{a} needs {what}"));
@@ -87,6 +110,7 @@ fn run() -> Result<(), String> {
             "--semantics" => semantics = val("standard or m2u")?.parse()?,
             "--seed" => seed = val("a number")?.parse().map_err(|_| "bad --seed")?,
             "--lacam3" => lacam3 = Some(val("a path")?),
+            "--first-only" => config.anytime = false,
             s if s.starts_with("--") => return Err(format!("unknown option {s}")),
             _ => names.push(a),
         }
@@ -95,13 +119,16 @@ fn run() -> Result<(), String> {
         names = MAPS.iter().map(|s| s.to_string()).collect();
     }
     println!(
-        "{:24} {:>6} {:>9} {:>9} {:>9} {:>9} {:>9} {:>9}",
-        "map", "agents", "first_s", "first_soc", "soc", "lb", "l3_first", "l3_soc"
+        "{:24} {:>6} {:>9} {:>9} {:>9} {:>9} {:>7} {:>9} {:>9}",
+        "map", "agents", "first_s", "first_soc", "soc", "lb", "cpu_s", "l3_first", "l3_soc"
     );
     for name in &names {
         let (inst, map, scen) = load(&dir, name)?;
         let opts = SolveOptions { semantics, time_limit: Some(Duration::from_secs_f64(limit_s)), seed };
-        let (first_s, first_soc, soc, lb) = match solve(&inst, &opts, &LacamConfig::default()) {
+        let cpu_before = cpu_s();
+        let outcome = solve(&inst, &opts, &config);
+        let cpu = cpu_s() - cpu_before;
+        let (first_s, first_soc, soc, lb) = match outcome {
             SolveOutcome::Solved { plan, stats, .. } => {
                 let costs = validate(&inst, &plan, semantics).map_err(|v| format!("{name}: invalid plan: {v}"))?;
                 let s = &plan.solver.as_ref().expect("solver info").stats;
@@ -124,13 +151,14 @@ fn run() -> Result<(), String> {
             _ => ("-".into(), "-".into()),
         };
         println!(
-            "{:24} {:>6} {:>9.3} {:>9} {:>9} {:>9} {:>9} {:>9}",
+            "{:24} {:>6} {:>9.3} {:>9} {:>9} {:>9} {:>7.2} {:>9} {:>9}",
             name,
             inst.agents.len(),
             first_s,
             first_soc,
             soc,
             lb,
+            cpu,
             l3_first,
             l3_soc
         );

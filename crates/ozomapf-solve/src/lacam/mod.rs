@@ -22,6 +22,7 @@
 //! the same sequence of plans (the time limit only decides where it stops; without one, the
 //! improvement runs a fixed number of rounds).
 
+pub mod dist;
 pub mod m2u;
 pub mod nodes;
 pub mod pibt;
@@ -33,7 +34,8 @@ pub mod search;
 pub mod sipp;
 pub mod st_astar;
 
-use crate::heuristics::Heuristics;
+pub use dist::Dist;
+
 use crate::outcome::{NoPlanReason, SolveOptions, SolveOutcome, SolveStats};
 use crate::state_graph::StateGraph;
 use ozomapf_core::{Instance, VertexId};
@@ -86,19 +88,6 @@ const MAX_RESTARTS_WITHOUT_LIMIT: u64 = 16;
 /// costs about as much as the agents; the refinement gains more per unit of time on large
 /// instances).
 const SEARCH_WORK_PER_ROUND: usize = 2000;
-
-/// Exact distances to each agent's goal (found as asked for, [`Heuristics`]).
-pub struct Dist<'a> {
-    graph: &'a StateGraph,
-    heur: Heuristics,
-}
-
-impl Dist<'_> {
-    #[inline]
-    pub fn get(&self, agent: usize, v: VertexId) -> u32 {
-        self.heur.to_goal(agent).borrow_mut().get(self.graph, v)
-    }
-}
 
 /// The best plan so far and how its cost fell.
 struct Best {
@@ -161,8 +150,21 @@ pub fn solve(instance: &Instance, opts: &SolveOptions, config: &LacamConfig) -> 
     let starts: Vec<VertexId> = instance.agents.iter().map(|a| vertex(a.start)).collect();
     let goals: Vec<VertexId> = instance.agents.iter().map(|a| vertex(a.goal)).collect();
     let graph = StateGraph::grid(grid);
-    let dist = Dist { graph: &graph, heur: Heuristics::new(&graph, &goals, &starts) };
+    let dist = Dist::new(&graph, &goals, &starts);
+    let byte_limit = config.memory_limit_mib.map_or(usize::MAX, |m| (m as usize) << 20);
+    // The tables' share of the budget: past it a fresh start (which keeps them) cannot help.
+    let table_limit = byte_limit as u64 / 2;
     for (i, &s) in starts.iter().enumerate() {
+        if i % 64 == 63 {
+            // The sum so far is a lower bound too.
+            let lower_bound = stats.lower_bound;
+            if dist.bytes() >= table_limit {
+                return finish(stats, NoPlanReason::MemoryLimit { lower_bound });
+            }
+            if expired() {
+                return finish(stats, NoPlanReason::TimeLimit { lower_bound });
+            }
+        }
         let d = dist.get(i, s);
         if d == u32::MAX {
             let a = &instance.agents[i];
@@ -171,12 +173,12 @@ pub fn solve(instance: &Instance, opts: &SolveOptions, config: &LacamConfig) -> 
         }
         stats.lower_bound += d as u64;
     }
-    let byte_limit = config.memory_limit_mib.map_or(usize::MAX, |m| (m as usize) << 20);
     let semantics = opts.semantics;
     macro_rules! new_search {
         ($seed:expr, $advice:expr, $samples:expr) => {{
             let seed: u64 = $seed;
-            let pibt = pibt::Pibt::new(&graph, &dist, &goals, semantics, config.swap, seed, $advice);
+            let pibt = pibt::Pibt::new(&graph, &dist, &goals, semantics, config.swap, seed, $advice)
+                .with_limits(deadline, table_limit);
             Search::new(pibt, &starts, &goals, seed, byte_limit, $samples)
         }};
     }
@@ -189,12 +191,22 @@ pub fn solve(instance: &Instance, opts: &SolveOptions, config: &LacamConfig) -> 
     let mut best = Best { paths: Vec::new(), cost: u64::MAX, history: Vec::new() };
     // Phase 1: the first plan.
     let mut searching = true;
+    // A step costs about as much as the agents: check the clock every step for a swarm.
+    let steps_per_check = (4096 / starts.len()).clamp(1, 64) as u64;
     loop {
-        if search.iterations % 64 == 0 && expired() {
+        if search.iterations % steps_per_check == 0 && expired() {
             break;
         }
         match search.step() {
             Step::Searching => {}
+            Step::Stopped => {
+                memory_full = dist.bytes() >= table_limit;
+                break;
+            }
+            Step::Full if dist.bytes() >= table_limit => {
+                memory_full = true;
+                break;
+            }
             Step::Exhausted => {
                 stats.expanded = iterations + search.iterations;
                 let message = format!("no plan exists under {semantics} semantics: LaCAM explored every configuration");
@@ -246,7 +258,7 @@ pub fn solve(instance: &Instance, opts: &SolveOptions, config: &LacamConfig) -> 
         // better plans there; on large ones the refinement does).
         let mut guided = new_search!(opts.seed, Some(advice), config.guided_samples);
         loop {
-            if guided.iterations % 64 == 0 && expired() {
+            if guided.iterations % steps_per_check == 0 && expired() {
                 break;
             }
             if guided.step() != Step::Searching {
@@ -277,11 +289,15 @@ pub fn solve(instance: &Instance, opts: &SolveOptions, config: &LacamConfig) -> 
             if expired() {
                 break;
             }
+            if dist.bytes() >= byte_limit as u64 {
+                stop = "memory_limit";
+                break;
+            }
             if searching {
                 for _ in 0..(SEARCH_WORK_PER_ROUND / starts.len()).max(1) {
                     match search.step() {
                         Step::Searching => {}
-                        Step::Exhausted | Step::Full => {
+                        Step::Exhausted | Step::Full | Step::Stopped => {
                             searching = false;
                             break;
                         }
@@ -323,6 +339,8 @@ pub fn solve(instance: &Instance, opts: &SolveOptions, config: &LacamConfig) -> 
     json.insert("first_plan_iterations".into(), first_iterations.into());
     json.insert("restarts".into(), restarts.into());
     json.insert("scatter_s".into(), scatter_s.into());
+    json.insert("distance_expansions".into(), dist.expansions().into());
+    json.insert("distance_bytes".into(), dist.bytes().into());
     if let Some(s) = &scatter {
         json.insert("scatter_collisions".into(), s.collisions.into());
         json.insert("scatter_sweeps".into(), s.sweeps.into());

@@ -20,6 +20,11 @@ use super::scatter::Scatter;
 use super::Dist;
 use crate::state_graph::StateGraph;
 use ozomapf_core::{Semantics, VertexId};
+use std::time::Instant;
+
+/// Agents placed between two checks of the time limit and the memory budget within one PIBT run
+/// (a run over thousands of agents on a large map may first have to find their distances).
+const AGENTS_PER_CHECK: usize = 256;
 
 /// "No agent" / "not decided".
 pub const NONE: u32 = u32::MAX;
@@ -38,6 +43,12 @@ pub struct Pibt<'a> {
     pub(super) rng: Rng,
     /// Advice on where each agent goes next ([`Scatter`]), preferred over the nearest vertex.
     scatter: Option<&'a Scatter>,
+    /// A run stops (fails, with `stopped` set) at this time or when the distance tables hold
+    /// this many bytes.
+    deadline: Option<Instant>,
+    byte_limit: u64,
+    /// The last run stopped at the time limit or the memory budget.
+    pub(super) stopped: bool,
 }
 
 impl<'a> Pibt<'a> {
@@ -62,7 +73,21 @@ impl<'a> Pibt<'a> {
             asked: vec![false; goals.len()],
             rng: Rng::new(seed),
             scatter,
+            deadline: None,
+            byte_limit: u64::MAX,
+            stopped: false,
         }
+    }
+
+    /// Makes runs stop at `deadline` or when the distance tables reach `byte_limit` bytes.
+    pub fn with_limits(mut self, deadline: Option<Instant>, byte_limit: u64) -> Pibt<'a> {
+        self.deadline = deadline;
+        self.byte_limit = byte_limit;
+        self
+    }
+
+    fn out_of_budget(&self) -> bool {
+        self.dist.bytes() >= self.byte_limit || self.deadline.is_some_and(|d| Instant::now() >= d)
     }
 
     /// Completes `to` (entries `NONE` are free, the others fixed) from `from`, agents taking
@@ -90,10 +115,16 @@ impl<'a> Pibt<'a> {
             }
             self.occ_next[u as usize] = i as u32;
         }
+        self.stopped = false;
         if ok {
-            for &i in order {
+            for (k, &i) in order.iter().enumerate() {
                 if to[i as usize] != NONE {
                     continue;
+                }
+                if k % AGENTS_PER_CHECK == AGENTS_PER_CHECK - 1 && self.out_of_budget() {
+                    self.stopped = true;
+                    ok = false;
+                    break;
                 }
                 let placed = match self.semantics {
                     Semantics::Standard => self.push(i, from, to),
@@ -124,8 +155,9 @@ impl<'a> Pibt<'a> {
         out[..k].copy_from_slice(nbrs);
         out[k] = v;
         let mut keys = [0u64; 5];
+        let dv = self.dist.get(i as usize, v);
         for (c, key) in out[..=k].iter().zip(keys.iter_mut()) {
-            let d = (self.dist.get(i as usize, *c) as u64).min(u32::MAX as u64 - 1);
+            let d = (self.dist.next_to(i as usize, v, dv, *c) as u64).min(u32::MAX as u64 - 1);
             *key = (d + 1) << 32 | (self.rng.next_u64() >> 32);
             if advice == Some(*c) {
                 *key = 0;

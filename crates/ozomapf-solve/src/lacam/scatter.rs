@@ -241,7 +241,6 @@ fn key(i: usize, v: VertexId) -> u64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::heuristics::Heuristics;
     use ozomapf_core::{Cell, Grid};
 
     /// Following an agent's advice from its start leads to its goal within the margin, and two
@@ -257,7 +256,7 @@ mod tests {
         let v = |x, y| grid.vertex(Cell::new(x, y)).expect("free");
         let starts = [v(0, 0), v(7, 7), v(0, 7), v(7, 0), v(1, 3)];
         let goals = [v(7, 7), v(0, 0), v(7, 0), v(0, 7), v(6, 4)];
-        let dist = Dist { graph: &graph, heur: Heuristics::new(&graph, &goals, &starts) };
+        let dist = Dist::new(&graph, &goals, &starts);
         let s = Scatter::new(&graph, &dist, &starts, &goals, 3, 1_000_000, None);
         assert!(s.sweeps >= 1 && s.expansions > 0);
         assert_eq!(s.collisions, 0);

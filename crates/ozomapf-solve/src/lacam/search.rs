@@ -31,8 +31,10 @@ pub enum Step {
     /// OPEN is empty: no better plan than the best one exists (for LaCAM's edge cost), or no
     /// plan at all when none was found.
     Exhausted,
-    /// The node store reached its budget.
+    /// The node store and the distance tables reached the memory budget.
     Full,
+    /// PIBT stopped within a run, at the time limit or the memory budget.
+    Stopped,
 }
 
 pub struct Search<'a> {
@@ -85,6 +87,11 @@ impl<'a> Search<'a> {
             best_to: vec![NONE; starts.len()],
             iterations: 0,
         }
+    }
+
+    /// The bytes the node store and the distance tables hold.
+    pub fn bytes(&self) -> usize {
+        self.store.bytes().saturating_add(self.dist.bytes() as usize)
     }
 
     /// The best goal node's cost (LaCAM's edge cost), if a plan was found.
@@ -155,6 +162,9 @@ impl<'a> Search<'a> {
                 self.to[i as usize] = u;
             }
             if !self.pibt.next_config(&config, &mut self.to, &order) {
+                if self.pibt.stopped {
+                    return Step::Stopped;
+                }
                 continue;
             }
             if self.samples == 1 {
@@ -179,7 +189,7 @@ impl<'a> Search<'a> {
             self.open.push(next);
             return Step::Searching;
         }
-        if self.store.bytes() >= self.byte_limit {
+        if self.bytes() >= self.byte_limit {
             return Step::Full;
         }
         let to = std::mem::take(&mut self.to);
@@ -196,7 +206,7 @@ impl<'a> Search<'a> {
         let priorities: Box<[f32]> = to
             .iter()
             .enumerate()
-            .map(|(i, &v)| if self.dist.get(i, v) != 0 { p[i] + 1.0 } else { p[i] - p[i].floor() })
+            .map(|(i, &v)| if v != self.goals[i] { p[i] + 1.0 } else { p[i] - p[i].floor() })
             .collect();
         let h = h_of(self.dist, to);
         self.store.add(to, parent, g, h, priorities)
@@ -218,7 +228,7 @@ impl<'a> Search<'a> {
                     known
                 }
                 None => {
-                    if self.store.bytes() >= self.byte_limit {
+                    if self.bytes() >= self.byte_limit {
                         return;
                     }
                     let id = self.add_child(from, &prev, &config);

@@ -57,8 +57,9 @@ impl Sipp {
             {
                 return None;
             }
+            let hv = q.dist.get(q.agent, v);
             for &u in q.graph.successors(v) {
-                let h = q.dist.get(q.agent, u);
+                let h = q.dist.next_to(q.agent, v, hv, u);
                 if (t + 1 + h).max(free_from) > q.max_arrival {
                     continue;
                 }
@@ -124,7 +125,6 @@ mod tests {
     use super::super::st_astar::{may_step, SpaceTimeAstar};
     use super::super::Dist;
     use super::*;
-    use crate::heuristics::Heuristics;
     use crate::state_graph::StateGraph;
     use ozomapf_core::{Cell, Grid, Semantics};
 
@@ -161,7 +161,7 @@ mod tests {
             if res.at(start, 0) != NOBODY {
                 continue;
             }
-            let dist = Dist { graph: &graph, heur: Heuristics::new(&graph, &[goal], &[start]) };
+            let dist = Dist::new(&graph, &[goal], &[start]);
             if dist.get(0, start) == u32::MAX {
                 continue;
             }

@@ -81,9 +81,10 @@ impl SpaceTimeAstar {
                 return None;
             }
             let succ = q.graph.successors(v);
+            let hv = q.dist.get(q.agent, v);
             for u in succ.iter().copied().chain(std::iter::once(v)) {
                 let t1 = t + 1;
-                let h = q.dist.get(q.agent, u);
+                let h = q.dist.next_to(q.agent, v, hv, u);
                 // No arrival before the goal is free for good: with this bound, states
                 // nearer the goal are tried first instead of every state of lower t + h.
                 let f = (t1 + h).max(free_from);

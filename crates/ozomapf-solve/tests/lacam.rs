@@ -232,3 +232,29 @@ fn unreachable_goals_and_a_memory_budget_too_small_give_no_plan() {
         SolveOutcome::NoPlan { reason: ozomapf_solve::NoPlanReason::MemoryLimit { .. }, .. }
     ));
 }
+
+/// A swarm whose distance tables alone fill the memory budget stops with the memory limit as
+/// its reason, even with time left (a fresh start keeps the tables, so it would not help), and
+/// the lower bound it reports is sound: no more than the agents' distances (Manhattan, on an
+/// open map), of the agents it got to.
+#[test]
+fn a_swarm_whose_distance_tables_fill_the_budget_stops_at_the_memory_limit() {
+    let mut rng = Rng::new(21);
+    let grid = Grid::open(128, 128);
+    let mut starts: Vec<Cell> = (0..grid.num_tiles() as u32).map(|v| grid.cell(v)).collect();
+    let mut goals = starts.clone();
+    rng.shuffle(&mut starts);
+    rng.shuffle(&mut goals);
+    let agents: Vec<Agent> =
+        (0..2000).map(|i| Agent { name: Instance::default_agent_name(i), start: starts[i], goal: goals[i] }).collect();
+    let manhattan: u64 = agents.iter().map(|a| a.start.manhattan(a.goal) as u64).sum();
+    let inst = Instance { title: "swarm".into(), grid, agents };
+    let opts = SolveOptions { semantics: Semantics::Standard, time_limit: Some(Duration::from_secs(600)), seed: 0 };
+    let small = LacamConfig { memory_limit_mib: Some(1), ..quick() };
+    match solve(&inst, &opts, &small) {
+        SolveOutcome::NoPlan { reason: ozomapf_solve::NoPlanReason::MemoryLimit { lower_bound }, .. } => {
+            assert!(lower_bound > 0 && lower_bound < manhattan, "lower bound {lower_bound} of {manhattan}");
+        }
+        other => panic!("expected the memory limit, got {other:?}"),
+    }
+}

@@ -13,7 +13,10 @@
 //!   colour cycle of at least two of red, yellow, cyan, green, magenta, changing at least every
 //!   `uturn_gap_s`, seen for `uturn_detect_s`, makes it turn 180 degrees on the spot (to the
 //!   left), taking over from the program. Then it reads no code until it has driven
-//!   `uturn_refractory_mm`.
+//!   `uturn_refractory_mm`. A code it recognised but skipped (noise) leaves no refractory: it is
+//!   a showing the robot failed to read, and that same showing is not read again; once the code
+//!   has gone from under the colour sensor (a colour that is no code colour, or no change for
+//!   `uturn_gap_s`), a code that comes back is a new showing, read afresh.
 //! - Every action lasts at least one control period (`dt_s`): at a line end the reflex loop
 //!   (stop motors, follow line ends at once) re-polls every two periods.
 
@@ -93,6 +96,9 @@ pub struct Firmware {
     code_last_change_s: f64,
     code_seen: u8,
     refractory_mm: f64,
+    /// A recognised code was skipped and is still under the colour sensor (the same showing):
+    /// the colour last seen there and when it last changed.
+    skipped_showing: Option<(Color, f64)>,
     /// How many U-turns the firmware has made.
     pub uturns: u32,
     /// Intersections reported to the program, and missed (noise).
@@ -150,6 +156,7 @@ impl Firmware {
             code_last_change_s: f64::NEG_INFINITY,
             code_seen: 0,
             refractory_mm: 0.0,
+            skipped_showing: None,
             uturns: 0,
             intersections: 0,
             missed_intersections: 0,
@@ -396,7 +403,17 @@ fn watch_code(robot: &mut SimRobot, params: &RobotParams, cfg: &NoiseConfig, t_s
     let still = robot.wheels.stopped() && robot.wheels.target_left_mm_s == 0.0 && robot.wheels.target_right_mm_s == 0.0;
     let c = robot.reading.color;
     let code = CODE_COLORS.iter().position(|x| *x == c);
-    if fw.maneuver.is_some() || !still || code.is_none() || fw.refractory_mm > 0.0 {
+    if let Some((last, changed_s)) = fw.skipped_showing {
+        // The skipped showing lasts while a code colour under the sensor keeps changing.
+        fw.skipped_showing = match code {
+            None => None,
+            Some(_) if c != last => Some((c, t_s)),
+            Some(_) if t_s - changed_s > params.uturn_gap_s => None,
+            Some(_) => Some((last, changed_s)),
+        };
+    }
+    let skipped = fw.skipped_showing.is_some();
+    if fw.maneuver.is_some() || !still || code.is_none() || fw.refractory_mm > 0.0 || skipped {
         fw.code_streak_s = 0.0;
         fw.code_seen = 0;
         fw.code_last = c;
@@ -416,14 +433,16 @@ fn watch_code(robot: &mut SimRobot, params: &RobotParams, cfg: &NoiseConfig, t_s
     if fw.code_streak_s + 1e-9 >= params.uturn_detect_s && fw.code_seen.count_ones() >= 2 {
         fw.code_streak_s = 0.0;
         fw.code_seen = 0;
-        fw.refractory_mm = params.uturn_refractory_mm;
         let (skip, twice) = if cfg.uturn.enabled {
             let r = robot.noise.uturn_rng.uniform();
             (r < cfg.uturn.skip_p, r >= cfg.uturn.skip_p && r < cfg.uturn.skip_p + cfg.uturn.twice_p)
         } else {
             (false, false)
         };
-        if !skip {
+        if skip {
+            fw.skipped_showing = Some((c, t_s));
+        } else {
+            fw.refractory_mm = params.uturn_refractory_mm;
             fw.uturns += 1 + twice as u32;
             let turns = if twice { 2.0 } else { 1.0 };
             fw.maneuver =
@@ -461,5 +480,124 @@ fn shrink(remaining: f64, progress: f64) -> f64 {
         0.0
     } else {
         r
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::controller::Controller;
+    use crate::drive::Wheels;
+    use crate::noise::UturnNoise;
+    use crate::robot::ProgramIo;
+    use crate::sensors::Reading;
+
+    struct Stand;
+    impl Controller for Stand {
+        fn step(&mut self, _io: &mut ProgramIo<'_>) -> Action {
+            Action::StopMotors
+        }
+    }
+
+    fn standing_robot<'c>(cfg: &NoiseConfig, params: &RobotParams) -> SimRobot<'c> {
+        let reading = Reading { line_mask: 0, color: Color::White, owner_line: None, owner_color: None };
+        SimRobot {
+            wheels: Wheels::default(),
+            firmware: Firmware::new(params),
+            controller: Box::new(Stand),
+            noise: crate::noise::RobotNoise::new(cfg, 1, 0, 0),
+            start_at_s: 0.0,
+            reading,
+            in_contact: false,
+        }
+    }
+
+    fn noise(skip_p: f64, twice_p: f64) -> NoiseConfig {
+        NoiseConfig::only(|n| n.uturn = UturnNoise { enabled: true, skip_p, twice_p })
+    }
+
+    /// Shows the prototype's code (red, yellow, cyan, yellow every 42 ms) under the standing
+    /// robot from `t0_s` for `for_s` (or white with `code` false); returns the time after and
+    /// whether a U-turn started.
+    fn show(robot: &mut SimRobot, cfg: &NoiseConfig, t0_s: f64, for_s: f64, code: bool) -> (f64, bool) {
+        let params = RobotParams::default();
+        let cycle = [Color::Red, Color::Yellow, Color::Cyan, Color::Yellow];
+        let steps = (for_s / params.dt_s).round() as usize;
+        let mut turned = false;
+        for k in 0..steps {
+            let t = t0_s + k as f64 * params.dt_s;
+            robot.reading.color = if code { cycle[(t / 0.042).floor() as usize % 4] } else { Color::White };
+            watch_code(robot, &params, cfg, t);
+            if robot.firmware.maneuver.take().is_some() {
+                turned = true;
+            }
+        }
+        (t0_s + steps as f64 * params.dt_s, turned)
+    }
+
+    #[test]
+    fn a_skipped_code_is_not_read_again_until_it_goes_and_comes_back() {
+        let params = RobotParams::default();
+        let (skip, read) = (noise(1.0, 0.0), noise(0.0, 0.0));
+        let mut r = standing_robot(&skip, &params);
+        let (t, turned) = show(&mut r, &skip, 0.0, 0.2, true);
+        assert!(!turned && r.firmware.skipped_showing.is_some(), "skipped: {:?}", r.firmware.skipped_showing);
+        assert_eq!(r.firmware.refractory_mm, 0.0, "a skipped code leaves no refractory");
+        // The same showing goes on: not read again, though a read would now be executed.
+        let (t, turned) = show(&mut r, &read, t, 1.0, true);
+        assert!(!turned, "the same showing was read twice");
+        // The code goes (white under the sensor for one step) and comes back: a new read.
+        let (t, _) = show(&mut r, &read, t, 0.005, false);
+        assert!(r.firmware.skipped_showing.is_none());
+        let (_, turned) = show(&mut r, &read, t, 0.2, true);
+        assert!(turned && r.firmware.uturns == 1, "the new showing was not read");
+    }
+
+    #[test]
+    fn a_skipped_showing_also_ends_when_its_colours_stop_changing() {
+        let params = RobotParams::default();
+        let (skip, read) = (noise(1.0, 0.0), noise(0.0, 0.0));
+        let mut r = standing_robot(&skip, &params);
+        let (t, _) = show(&mut r, &skip, 0.0, 0.2, true);
+        r.reading.color = Color::Red; // a code colour standing still: no code any more
+        for k in 0..=(params.uturn_gap_s / params.dt_s) as usize + 1 {
+            watch_code(&mut r, &params, &read, t + k as f64 * params.dt_s);
+        }
+        assert!(r.firmware.skipped_showing.is_none());
+    }
+
+    #[test]
+    fn an_executed_uturn_reads_no_code_until_the_robot_drove_its_refractory_distance() {
+        let params = RobotParams::default();
+        let read = noise(0.0, 0.0);
+        let mut r = standing_robot(&read, &params);
+        let (t, turned) = show(&mut r, &read, 0.0, 0.2, true);
+        assert!(turned && r.firmware.refractory_mm == params.uturn_refractory_mm);
+        // A new showing under the robot that has not driven: not read.
+        let (t, _) = show(&mut r, &read, t, 0.05, false);
+        let (t, turned) = show(&mut r, &read, t, 0.5, true);
+        assert!(!turned, "read a code within the refractory distance");
+        after_motion(&mut r, params.uturn_refractory_mm - 1.0, 0.0);
+        let (t, turned) = show(&mut r, &read, t, 0.5, true);
+        assert!(!turned, "read a code within the refractory distance");
+        after_motion(&mut r, 1.5, 0.0);
+        let (_, turned) = show(&mut r, &read, t, 0.2, true);
+        assert!(turned && r.firmware.uturns == 2, "no read after the refractory distance");
+    }
+
+    #[test]
+    fn a_doubled_uturn_turns_a_full_circle() {
+        let params = RobotParams::default();
+        let twice = noise(0.0, 1.0);
+        let mut r = standing_robot(&twice, &params);
+        let cycle = [Color::Red, Color::Yellow];
+        let mut t: f64 = 0.0;
+        while r.firmware.maneuver.is_none() && t < 0.5 {
+            r.reading.color = cycle[(t / 0.042).floor() as usize % 2];
+            watch_code(&mut r, &params, &twice, t);
+            t += params.dt_s;
+        }
+        let m = r.firmware.maneuver.expect("a U-turn");
+        assert!((m.remaining_rad + 2.0 * PI).abs() < 1e-9 && r.firmware.uturns == 2, "{m:?}");
     }
 }

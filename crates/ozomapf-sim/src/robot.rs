@@ -35,7 +35,8 @@ pub struct RobotParams {
     pub uturn_gap_s: f64,
     /// Wheel speed of the U-turn on the spot (150 mm/s: a half turn in 0.25 s).
     pub uturn_wheel_mm_s: f64,
-    /// After a U-turn (or a skipped code) no code is read until the robot has driven this far.
+    /// After a U-turn no code is read until the robot has driven this far (a skipped code sets
+    /// none: the robot reads the next showing, docs/twin.md).
     pub uturn_refractory_mm: f64,
     /// Wheel speed of the quarter and half turns when the program picks left, right or back at
     /// an intersection.

@@ -126,14 +126,26 @@ impl Default for BarProfile {
 }
 
 /// The U-turn color code shown at a reversal (prototype: a 6.5 mm circle cycling red, yellow,
-/// cyan, yellow every 42 ms).
+/// cyan, yellow every 42 ms, shown once). With `repeat = n > 0` the code is shown `n` more times:
+/// each showing but the last lasts `repeat_after_s`, then the code is hidden for `repeat_gap_s`
+/// (a robot that skipped the code still stands on it and reads the next showing afresh; one that
+/// turned has driven away), the last lasts until the tail passes (docs/show.md, "U-turn codes").
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct UturnProfile {
     pub radius_mm: f64,
     pub period_s: f64,
     pub colors: Vec<Rgb>,
+    /// How many times the code is shown again after a gap (0: once, the prototype).
+    pub repeat: u32,
+    /// How long each showing but the last lasts.
+    pub repeat_after_s: f64,
+    /// How long the code is hidden between two showings.
+    pub repeat_gap_s: f64,
 }
+
+/// At most this many showings again (`uturn.repeat`).
+pub const MAX_UTURN_REPEAT: u32 = 8;
 
 impl Default for UturnProfile {
     fn default() -> Self {
@@ -141,6 +153,9 @@ impl Default for UturnProfile {
             radius_mm: 6.5,
             period_s: 0.042,
             colors: vec![[255, 0, 0], [255, 255, 0], [0, 255, 255], [255, 255, 0]],
+            repeat: 0,
+            repeat_after_s: 0.3,
+            repeat_gap_s: 0.1,
         }
     }
 }
@@ -328,6 +343,8 @@ impl Profile {
             ("bars.width_mm", self.bars.width_mm),
             ("bars.thickness_mm", self.bars.thickness_mm),
             ("uturn.period_s", self.uturn.period_s),
+            ("uturn.repeat_after_s", self.uturn.repeat_after_s),
+            ("uturn.repeat_gap_s", self.uturn.repeat_gap_s),
             ("robot.radius_mm", self.robot.radius_mm),
             ("robot.clearance_dt_s", self.robot.clearance_dt_s),
         ];
@@ -383,6 +400,9 @@ impl Profile {
         }
         if self.uturn.colors.is_empty() {
             return Err(("uturn.colors".into(), "must list at least one color".into()));
+        }
+        if self.uturn.repeat > MAX_UTURN_REPEAT {
+            return Err(("uturn.repeat".into(), format!("must be 0 to {MAX_UTURN_REPEAT}, not {}", self.uturn.repeat)));
         }
         if self.start.flash && self.start.flash_s > self.start.countdown_s {
             return Err((

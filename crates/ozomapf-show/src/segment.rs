@@ -7,7 +7,7 @@
 
 use crate::geometry::{AgentGeometry, VisitShape};
 use crate::primitive::{piece_at, Point, Primitive};
-use crate::profile::Profile;
+use crate::profile::{Profile, UturnProfile};
 use crate::pwl::Keyframes;
 use crate::timing::AgentTiming;
 use serde::{Deserialize, Serialize};
@@ -107,16 +107,19 @@ pub struct Bar {
     pub thickness_mm: f64,
 }
 
-/// A U-turn color code at a reversal: shown from when `p` leaves it (after any wait there) until
-/// the tail passes it.
+/// One showing of a U-turn color code at a reversal: the first is shown from when `p` leaves it
+/// (after any wait there), the last until the tail passes it; with `uturn.repeat` there are
+/// several, one entry each, separated by the profile's gap.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct UturnCode {
     pub s_mm: f64,
     pub at: Point,
     pub radius_mm: f64,
-    /// When `p` leaves the U-turn point: the end of a wait there, else when it reaches it.
+    /// The first showing: when `p` leaves the U-turn point (the end of a wait there, else when it
+    /// reaches it); a later one: the end of the gap before it.
     pub from_s: f64,
-    /// When the tail passes it (the end of the run if it never does).
+    /// The last showing: when the tail passes it (the end of the run if it never does); an earlier
+    /// one: `uturn.repeat_after_s` after its start.
     pub until_s: f64,
 }
 
@@ -234,26 +237,44 @@ pub fn bars(geometry: &AgentGeometry, profile: &Profile) -> Vec<Bar> {
     out
 }
 
-/// The U-turn codes of one agent.
+/// The U-turn codes of one agent: the showings of each U-turn point, in order.
 pub fn uturn_codes(
     geometry: &AgentGeometry,
     seg: &SegmentKeyframes,
     profile: &Profile,
     t_end_s: f64,
 ) -> Vec<UturnCode> {
-    geometry
-        .uturns
-        .iter()
-        .filter_map(|&s| {
-            let at = piece_at(&geometry.path, s)?.point_at(s);
-            let until_s = seg.tail.first_reach(s).unwrap_or(t_end_s);
-            Some(UturnCode {
+    let mut out = Vec::new();
+    for &s in &geometry.uturns {
+        let Some(piece) = piece_at(&geometry.path, s) else { continue };
+        let Some(departure) = seg.p.departure(s) else { continue };
+        let until_s = seg.tail.first_reach(s).unwrap_or(t_end_s);
+        for (from_s, to_s) in showings(departure.min(until_s), until_s, &profile.uturn) {
+            out.push(UturnCode {
                 s_mm: s,
-                at,
+                at: piece.point_at(s),
                 radius_mm: profile.uturn.radius_mm,
-                from_s: seg.p.departure(s)?.min(until_s),
-                until_s,
-            })
-        })
-        .collect()
+                from_s,
+                until_s: to_s,
+            });
+        }
+    }
+    out
+}
+
+/// The showings of a code that may be shown from `from_s` until `until_s`: `[from, from + after)`,
+/// a gap, the next, ..., the last until `until_s`, dropping any that would start at or after
+/// `until_s` (one showing `[from_s, until_s)` without `repeat`).
+fn showings(from_s: f64, until_s: f64, u: &UturnProfile) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    let mut start = from_s;
+    for k in 0..=u.repeat {
+        if k > 0 && start >= until_s {
+            break;
+        }
+        let end = if k == u.repeat { until_s } else { (start + u.repeat_after_s).min(until_s) };
+        out.push((start, end));
+        start = end + u.repeat_gap_s;
+    }
+    out
 }

@@ -1,7 +1,7 @@
 //! Reversals: the U-turn point and its color code.
 
 use super::support::*;
-use crate::sample;
+use crate::{sample, Profile};
 
 /// Right to (2, 0), then back: the U-turn point is the centre of (2, 0), s = 104 mm, reached at
 /// t = 3.24 s; the tail passes it 1.2 s of moving time later, at t = 4.44 s.
@@ -75,4 +75,51 @@ fn the_way_back_is_drawn_over_the_way_in() {
     // The code is drawn after the pieces and bars.
     assert!(a.uturns[0].order > last.order);
     assert!(a.bars.iter().all(|b| b.order < a.uturns[0].order));
+}
+
+fn repeating(repeat: u32, after_s: f64, gap_s: f64) -> Profile {
+    let mut p = Profile::default();
+    p.uturn.repeat = repeat;
+    p.uturn.repeat_after_s = after_s;
+    p.uturn.repeat_gap_s = gap_s;
+    p
+}
+
+#[test]
+fn a_repeated_code_is_shown_again_after_each_gap_until_the_tail_passes() {
+    // BACK: the code may be shown from 3.24 s until 4.44 s. Two showings again, 0.3 s each with
+    // 0.1 s gaps: [3.24, 3.54), [3.64, 3.94), [4.04, 4.44).
+    let s = show_with(3, 1, &[BACK], &repeating(2, 0.3, 0.1));
+    let u = &s.agents[0].uturns;
+    let spans: Vec<(f64, f64)> = u.iter().map(|c| (c.from_s, c.until_s)).collect();
+    assert_eq!(u.len(), 3, "{spans:?}");
+    for (got, want) in spans.iter().zip([(3.24, 3.54), (3.64, 3.94), (4.04, 4.44)]) {
+        assert!(close(got.0, want.0) && close(got.1, want.1), "{spans:?}");
+    }
+    assert!(u.iter().all(|c| close(c.s_mm, 104.0) && close_pt(c.at, [130.0, 26.0])));
+    let visible = |t: f64| sample(&s, t).agents[0].uturns.len();
+    for (t, n) in [(3.2, 0), (3.3, 1), (3.58, 0), (3.7, 1), (4.0, 0), (4.1, 1), (4.43, 1), (4.5, 0)] {
+        assert_eq!(visible(t), n, "t = {t}");
+    }
+}
+
+#[test]
+fn showings_that_would_start_after_the_tail_has_passed_are_dropped() {
+    // 0.5 s showings, 0.2 s gaps: [3.24, 3.74), [3.94, 4.44); a third would start at 4.64.
+    let s = show_with(3, 1, &[BACK], &repeating(5, 0.5, 0.2));
+    let spans: Vec<(f64, f64)> = s.agents[0].uturns.iter().map(|c| (c.from_s, c.until_s)).collect();
+    assert_eq!(spans.len(), 2, "{spans:?}");
+    assert!(close(spans[1].0, 3.94) && close(spans[1].1, 4.44), "{spans:?}");
+    // After a wait on the U-turn point the first showing still starts at the departure.
+    let w = show_with(3, 1, &[WAIT_BACK], &repeating(1, 0.5, 0.2));
+    let spans: Vec<(f64, f64)> = w.agents[0].uturns.iter().map(|c| (c.from_s, c.until_s)).collect();
+    assert!(close(spans[0].0, 6.48) && close(spans[0].1, 6.98) && close(spans[1].0, 7.18), "{spans:?}");
+    assert!(close(spans[1].1, 7.68), "{spans:?}");
+}
+
+#[test]
+fn no_repeat_is_one_showing_as_before() {
+    let plain = show(3, 1, &[BACK]);
+    let zero = show_with(3, 1, &[BACK], &repeating(0, 0.2, 0.1));
+    assert_eq!(plain.agents[0].uturns, zero.agents[0].uturns);
 }

@@ -123,3 +123,12 @@ fn no_repeat_is_one_showing_as_before() {
     let zero = show_with(3, 1, &[BACK], &repeating(0, 0.2, 0.1));
     assert_eq!(plain.agents[0].uturns, zero.agents[0].uturns);
 }
+
+#[test]
+fn a_repeat_out_of_range_or_a_gap_of_zero_is_refused_naming_the_key() {
+    let key = |p: Profile| p.check().map_err(|(k, _)| k);
+    assert_eq!(key(repeating(crate::profile::MAX_UTURN_REPEAT, 0.3, 0.1)), Ok(()));
+    assert_eq!(key(repeating(crate::profile::MAX_UTURN_REPEAT + 1, 0.3, 0.1)), Err("uturn.repeat".to_string()));
+    assert_eq!(key(repeating(1, 0.3, 0.0)), Err("uturn.repeat_gap_s".to_string()));
+    assert_eq!(key(repeating(1, f64::NAN, 0.1)), Err("uturn.repeat_after_s".to_string()));
+}

@@ -1,7 +1,8 @@
 //! Open against closed loop on the paper's 7 plans (not run in CI):
 //! `cargo run --release -p ozomapf-sim --example closed_loop`. `RUNS=n` runs per plan (100),
 //! `SPEED_X=k` multiplies the speed-noise strengths (bias and jitter sd), `CAMERA=ideal|FILE`,
-//! `DETAIL=1` prints every closed-loop failure, `THREADS=n` (0: all cores).
+//! `DETAIL=1` prints every closed-loop failure, `THREADS=n` (0: all cores), `NOISE=off` the twin
+//! without noise; `TRACE_RUN=i AGENT=a` prints one closed-loop run's trace of one robot.
 
 use ozomapf_core::formats::builtin::builtin;
 use ozomapf_core::{Plan, Semantics};
@@ -19,7 +20,8 @@ fn main() {
     let runs: u64 = env("RUNS", 100);
     let speed_x: f64 = env("SPEED_X", 1.0);
     let threads: usize = env("THREADS", 0);
-    let mut noise = NoiseConfig::default_noise();
+    let mut noise =
+        if std::env::var("NOISE").as_deref() == Ok("off") { NoiseConfig::off() } else { NoiseConfig::default_noise() };
     noise.speed.bias_sd *= speed_x;
     noise.speed.jitter_sd *= speed_x;
     let camera = match std::env::var("CAMERA").as_deref() {

@@ -1,14 +1,16 @@
 //! The twin's closed loop (docs/closed-loop.md) on the paper's four maps under both semantics with
 //! the noise off, with the ideal camera and with the default error model: every run succeeds,
 //! every robot's show reaches its end (no deadlock, no timeout), and the time maps only run or
-//! hold. The one known exception is swap under m2u, where a hold with its head on a curve makes a
-//! robot drive off its line end (docs/closed-loop.md, "The monitor"): asserted as that lost line,
-//! so that this test tells when it is fixed.
+//! hold. And with every wait on a turn turning the robot across its line (the wait-on-turn noise
+//! at probability 1): every hold stops a segment where a robot can stand (a straight piece), so
+//! the runs still succeed (swap under m2u lost its line here before holds moved off curves; swap
+//! under standard semantics keeps one hold on a curve, asserted below).
 
 mod common;
 
 use ozomapf_core::Semantics;
 use ozomapf_sim::closed_loop::{simulate_closed_loop, CameraModel, ClosedLoopOptions};
+use ozomapf_sim::noise::WaitTurnNoise;
 use ozomapf_sim::{FailureClass, NoiseConfig, SimOptions};
 
 #[test]
@@ -20,11 +22,6 @@ fn the_paper_maps_succeed_in_closed_loop_without_noise() {
             for camera in [CameraModel::ideal(), CameraModel::default()] {
                 let cl = ClosedLoopOptions { camera, ..Default::default() };
                 let r = simulate_closed_loop(&show, &program, &NoiseConfig::off(), &SimOptions::default(), &cl);
-                if name == "swap" && semantics == Semantics::M2u {
-                    assert_eq!(r.result.outcome.class(), Some(FailureClass::LostLine), "{:?}", r.result.outcome);
-                    assert!(r.timed_out);
-                    continue;
-                }
                 assert!(r.result.outcome.is_success(), "{name} {semantics}: {:?}", r.result.outcome);
                 assert!(!r.timed_out, "{name} {semantics}");
                 for map in &r.time_maps {
@@ -36,6 +33,30 @@ fn the_paper_maps_succeed_in_closed_loop_without_noise() {
                     }
                 }
             }
+        }
+    }
+}
+
+#[test]
+fn holds_stop_where_a_robot_can_stand() {
+    let program = common::reflex_program();
+    let noise = NoiseConfig::only(|n| n.wait_turn = WaitTurnNoise { enabled: true, wrong_p: 1.0, angle_deg: 135.0 });
+    for name in ["snake", "rotation", "swap", "ordering"] {
+        for semantics in Semantics::ALL {
+            let show = common::paper_show(name, semantics);
+            let cl = ClosedLoopOptions { camera: CameraModel::default(), ..Default::default() };
+            let r = simulate_closed_loop(&show, &program, &noise, &SimOptions::default(), &cl);
+            if name == "swap" && semantics == Semantics::Standard {
+                // Robot 0 waits for robot 3 on an S-bend where holding it on the straight before
+                // would deadlock (robot 3 needs robot 0's move there): the one hold left on a
+                // curve, and the wait on a turn turns it. Asserted, so that this test tells when
+                // it is fixed.
+                assert_eq!(r.result.outcome.class(), Some(FailureClass::IncorrectDetection), "{:?}", r.result.outcome);
+                continue;
+            }
+            assert!(r.result.outcome.is_success(), "{name} {semantics}: {:?}", r.result.outcome);
+            assert!(!r.timed_out, "{name} {semantics}");
+            assert!(r.held_s.iter().sum::<f64>() > 0.0, "{name} {semantics}: no hold");
         }
     }
 }

@@ -5,6 +5,7 @@
 //! [`run`] (the twin's closed loop).
 
 pub mod adg;
+pub mod hold_back;
 pub mod holds;
 pub mod monitor;
 pub mod pose_source;

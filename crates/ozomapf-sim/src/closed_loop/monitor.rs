@@ -2,21 +2,25 @@
 //! which tiles it has left; from the action dependency graph ([`Adg`]), how far each robot's
 //! segment may run. Its decisions are per-robot holds ([`HoldClock`]): a robot's show time stops
 //!
-//! - before a move into a tile that another robot, which the plan has there earlier, has not yet
-//!   been seen to leave (its body clear of the tile by `clear_mm`, or within `arrive_mm` of its
-//!   planned point in the next tile along its path): no robot is sent into a tile
-//!   before those it depends on have left it, and a robot ahead of the others waits;
+//! - where it would come closer (in plan time, from where the camera sees both) to a robot that
+//!   the plan has earlier in a tile it moves into than the plan's gap between them, until that
+//!   robot has been seen to leave the tile (its body clear of the tile by `clear_mm`, or within
+//!   `arrive_mm` of its planned point in the next tile along its path); it may always come up
+//!   to the move's start: a robot follows another at the plan's spacing, and no robot is sent
+//!   into a tile before those it depends on have left it or keep their distance;
 //! - while the robot is within `lag_margin_mm` of its segment's tail (it lags and would lose its
 //!   line) and moving (it progressed in the last `still_s`), until it is `resume_margin_mm` ahead
 //!   of the tail again;
 //! - while the robot has not been seen for `stale_s` (the camera lost it).
 //!
-//! A hold is never placed where a U-turn code is shown, and is moved back (at most one step,
-//! blocking nobody) from a curve to the straight before it.
+//! A hold at a move's start is never placed where a U-turn code is shown, and is moved back from
+//! a curve to the straight before it where that deadlocks nobody ([`hold_times`]).
+//! The behind and unseen holds run on (at most `to_straight_s`) to a straight.
 //!
 //! The robots' program does not change: they follow their (held) segment.
 
 use super::adg::{Adg, Tile};
+use super::hold_back::{accept, Candidate};
 use super::holds::HoldClock;
 use super::pose_source::Observation;
 use ozomapf_show::primitive::{normalize_deg, piece_at};
@@ -116,20 +120,17 @@ pub struct Monitor {
     clocks: Vec<HoldClock>,
     /// Per agent and dependency: seen satisfied (latched).
     satisfied: Vec<Vec<bool>>,
-    /// Per agent, the plan steps at which it leaves a tile another robot waits for.
-    waited_leaves: Vec<Vec<usize>>,
+    /// Per agent and plan step, the show time a robot waiting to make that move is held at
+    /// ([`hold_times`]).
+    hold_at: Vec<Vec<f64>>,
 }
 
 impl Monitor {
     pub fn new(show: &Show, params: MonitorParams) -> Monitor {
         let n = show.agents.len();
         let adg = Adg::of_show(show);
-        let mut waited_leaves = vec![Vec::new(); n];
-        for d in adg.deps.iter().flatten() {
-            waited_leaves[d.on].push(d.leave_step);
-        }
         Monitor {
-            waited_leaves,
+            hold_at: hold_times(show, &adg),
             agents: show.agents.clone(),
             tile_mm: show.display.tile_mm,
             satisfied: adg.deps.iter().map(|d| vec![false; d.len()]).collect(),
@@ -187,35 +188,25 @@ impl Monitor {
             for d in 0..self.adg.deps[j].len() {
                 let dep = self.adg.deps[j][d].clone();
                 let at_s = dep.step as f64 * step_s;
-                if self.satisfied[j][d] || at_s < tau - 1e-9 {
+                if self.satisfied[j][d] || at_s + step_s < tau - 1e-9 {
                     continue;
                 }
                 if self.has_left(dep.on, dep.tile, dep.leave_step, t_s) {
                     self.satisfied[j][d] = true;
                     continue;
                 }
-                if gate.as_ref().is_none_or(|(g, _)| at_s < *g) {
-                    gate = Some((at_s, HoldReason::Dependency { on: dep.on, tile: dep.tile }));
+                // Until robot `on` is seen out of the tile, this one keeps the plan's spacing
+                // behind it: its progress (in plan time, from where the camera sees both) at
+                // most the plan's gap ahead of the other's, and at the least it may come up to
+                // the move's (early) hold point.
+                let gap_s = (dep.step - dep.leave_step) as f64 * step_s;
+                let follow_s = tau + gap_s + FOLLOW_SLACK_S + self.progress_s(dep.on) - self.progress_s(j);
+                let hold_s = self.hold_at[j].get(dep.step).copied().unwrap_or(at_s).max(follow_s.min(at_s + step_s));
+                if gate.as_ref().is_none_or(|(g, _)| hold_s < *g) {
+                    gate = Some((hold_s, HoldReason::Dependency { on: dep.on, tile: dep.tile }));
                 }
             }
             let a = &self.agents[j];
-            // Never hold with a U-turn code shown: the robot would turn and drive back along its
-            // trail into the tile behind. Hold it before the code appears instead.
-            // Nor with the head on a curve: a robot stopping at a line end on an arc turns on
-            // past it and loses its line (the show's wait corners exist for this); hold it on the
-            // straight before the curve (at most a step earlier).
-            let gate = gate.map(|(g, r)| {
-                let before_code = a.uturns.iter().filter(|u| u.from_s <= g && u.until_s > g).map(|u| u.from_s - 1e-3);
-                let g = before_code.fold(g, f64::min);
-                // Only where that blocks nobody: no other robot waits for this one to leave a
-                // tile between the two (it could be the one waited for: a deadlock).
-                let g2 = straight_before(a, g).max(g - step_s);
-                let blocks = self.waited_leaves[j].iter().any(|&b| {
-                    let t = (b + 1) as f64 * step_s;
-                    t > g2 + 1e-9 && t <= g + 1e-9
-                });
-                (if blocks { g } else { g2 }, r)
-            });
             let tr = &mut self.tracks[j];
             let fresh = tr.seen_s.is_some_and(|s| t_s - s <= self.params.stale_s);
             let ahead_of_tail = tr.s_mm - a.keyframes.tail.eval(tau);
@@ -260,6 +251,12 @@ impl Monitor {
             });
         }
         holds
+    }
+
+    /// Where robot `i` was last seen, in plan time: when the plan has its point there.
+    fn progress_s(&self, i: usize) -> f64 {
+        let p = &self.agents[i].keyframes.p;
+        p.first_reach(self.tracks[i].s_mm).unwrap_or_else(|| p.0.last().map_or(0.0, |k| k[0]))
     }
 
     /// Whether robot `i` has been seen out of `tile` after its visit that ends at plan step
@@ -316,12 +313,18 @@ impl Monitor {
     }
 }
 
+/// How far (plan time) a robot waiting for another to leave a tile may come closer to it than the
+/// plan has it (about 6 mm at the plan's speed; the plan keeps a tile between them).
+const FOLLOW_SLACK_S: f64 = 0.2;
+
 /// Progress along the path that counts as moving (above the camera's noise).
 const PROGRESS_MM: f64 = 3.0;
 
-/// Where a held segment's head may stand: on a line piece, this far past its start (so the
-/// robot, stopping at the line end, stands straight).
-const STRAIGHT_MM: f64 = 3.0;
+/// Where a held segment's head may stand: on a line piece, this far past its start, so that the
+/// robot, stopping at the line end, stands straight and no longer counts as waiting on a turn
+/// (the firmware's memory of a curve fades over 10 mm of straight line and is below its
+/// threshold after 7 mm: docs/twin.md, the wait-on-turn noise).
+pub const STRAIGHT_MM: f64 = 12.0;
 
 /// Whether the head at `s` stands on piece `i` of the path, a straight one (or the path's first
 /// piece), at least [`STRAIGHT_MM`] past its start.
@@ -358,6 +361,48 @@ pub fn straight_after(a: &AgentShow, tau: f64, within_s: f64) -> f64 {
     if straight_piece(a, i, s) {
         return tau;
     }
-    let next = a.path.iter().skip(i + 1).find(|p| !p.is_arc()).and_then(|p| head.first_reach(p.s0() + STRAIGHT_MM));
+    let long_straight = |p: &&ozomapf_show::primitive::Primitive| !p.is_arc() && p.s1() - p.s0() >= STRAIGHT_MM;
+    let next = a.path.iter().skip(i + 1).find(long_straight).and_then(|p| head.first_reach(p.s0() + STRAIGHT_MM));
     next.filter(|t| *t >= tau && *t <= tau + within_s).unwrap_or(tau)
+}
+
+/// Per agent and plan step, the show time at which a robot waiting for a dependency of that move
+/// is held ([`Monitor`]): the move's start, but
+///
+/// - never with a U-turn code shown (the robot would turn and drive back along its trail into
+///   the tile behind): just before the code appears;
+/// - nor with the head on a curve (a robot waiting at a line end on an arc is waiting on a turn
+///   and may turn across its line: the twin's wait-on-turn noise; the show's own waits on turn
+///   tiles are sharp corners for this): on the straight before the curve, as far back as that
+///   deadlocks nobody ([`accept`]: the moves the hold keeps this robot from finishing are not
+///   needed by the robots it waits for).
+pub fn hold_times(show: &Show, adg: &Adg) -> Vec<Vec<f64>> {
+    let step_s = adg.step_s;
+    let mut at: Vec<Vec<f64>> = adg.tiles.iter().map(|t| (0..t.len()).map(|k| k as f64 * step_s).collect()).collect();
+    let mut candidates = Vec::new();
+    let mut earlier = Vec::new();
+    for (j, a) in show.agents.iter().enumerate() {
+        let mut steps: Vec<usize> = adg.deps[j].iter().map(|d| d.step).collect();
+        steps.dedup();
+        for k in steps {
+            let g = k as f64 * step_s;
+            let before_code = a.uturns.iter().filter(|u| u.from_s <= g && u.until_s > g).map(|u| u.from_s - 1e-3);
+            let g = before_code.fold(g, f64::min);
+            if let Some(h) = at[j].get_mut(k) {
+                *h = g;
+            }
+            let g2 = straight_before(a, g);
+            if g2 < g - 1e-9 {
+                let first_blocked = ((g2 / step_s) + 1e-6).floor().max(0.0) as usize;
+                candidates.push(Candidate { agent: j, step: k, first_blocked });
+                earlier.push(g2);
+            }
+        }
+    }
+    for ((c, ok), g2) in candidates.iter().zip(accept(adg, &candidates)).zip(earlier) {
+        if ok {
+            at[c.agent][c.step] = g2;
+        }
+    }
+    at
 }

@@ -37,13 +37,16 @@ pub struct CameraModel {
     pub blackouts: Vec<[f64; 3]>,
 }
 
+/// The default is the tracker's error model measured on the simulated camera,
+/// `python/ozomapf/closed_loop/error_model.toml` (`ozomapf camera measure`; a test checks that
+/// the two agree).
 impl Default for CameraModel {
     fn default() -> Self {
         CameraModel {
-            pos_sigma_mm: 1.0,
-            heading_sigma_deg: 2.0,
-            dropout_rate: 0.01,
-            latency_s: 0.05,
+            pos_sigma_mm: 0.127043,
+            heading_sigma_deg: 0.586673,
+            dropout_rate: 0.002034,
+            latency_s: 0.07575,
             frame_rate_hz: 30.0,
             blackouts: Vec::new(),
         }
@@ -162,6 +165,12 @@ mod tests {
         assert_eq!(e.to_string(), "cam.toml:2: latency_s must be from 0 to 5, not -1");
         let e = CameraModel::from_toml("\nfps = 3\n", "cam.toml").unwrap_err();
         assert_eq!(e.line, Some(2));
+    }
+
+    #[test]
+    fn the_default_is_the_measured_error_model() {
+        let file = include_str!("../../../../python/ozomapf/closed_loop/error_model.toml");
+        assert_eq!(CameraModel::from_toml(file, "error_model.toml").unwrap(), CameraModel::default());
     }
 
     #[test]

@@ -33,6 +33,22 @@ def apply(tm: list[list[float]], t: float) -> float:
     return tm[-1][1]
 
 
+def is_held(tm: list[list[float]], t: float, t_end: float) -> bool:
+    return any(t0 < t < t1 and s1 == s0 and s0 < t_end for (t0, s0), (t1, s1) in itertools.pairwise(tm))
+
+
+def held_time(maps: list[list[list[float]]], t_end: float) -> float:
+    """The middle of the earliest hold of at least 0.2 s before a map's end."""
+    holds = [
+        (t0 + t1) / 2
+        for tm in maps
+        for (t0, s0), (t1, s1) in itertools.pairwise(tm)
+        if s1 == s0 and s0 < t_end and t1 - t0 >= 0.2
+    ]
+    assert holds, "no robot is held"
+    return min(holds)
+
+
 def test_the_page_draws_each_robot_at_its_held_time(browser: Any) -> None:
     inst = ozomapf.load_instance("snake")
     plan = ozomapf.solve(inst, semantics="standard").plan
@@ -49,12 +65,14 @@ def test_the_page_draws_each_robot_at_its_held_time(browser: Any) -> None:
     assert last > t_end + 1  # the followers wait: the closed loop lasts longer than the show
     with render.show_page(browser, with_replay, px_per_mm=2.0) as page:
         assert page.evaluate("window.ozomapf.state().duration_s") == pytest.approx(last)
-        # The last robot starts held (it follows the others out of a row).
-        t = 1.0
+        # At the middle of the first hold (a flat piece of a map before its end) the page marks
+        # the robots whose maps stand still there, and only those.
+        t = held_time(maps, t_end)
         page.evaluate("(t) => window.ozomapf.seek(t)", t)
         frame = page.evaluate("window.ozomapf.frame()")
         held = [a.get("held", False) for a in frame["agents"]]
-        assert held[-1] and not held[0]
+        assert held == [is_held(m, t, t_end) for m in maps]
+        assert any(held) and not all(held)
         for t in (1.0, 6.0, t_end + 0.5):
             page.evaluate("(t) => window.ozomapf.seek(t)", t)
             frame = page.evaluate("window.ozomapf.frame()")

@@ -10,7 +10,7 @@ from collections.abc import Iterator
 from typing import Any
 
 import pytest
-from server_http import post
+from server_http import get, post
 
 import ozomapf
 from ozomapf import _core, render
@@ -101,6 +101,46 @@ def test_the_start_stays_locked_until_every_robot_is_checked(browser: Any, serve
         page.wait_for_function("window.ozomapf.state().running")
         page.evaluate("window.ozomapf.reset()")
         page.wait_for_function("document.getElementById('btn-start').disabled")  # a new run waits again
+        assert errors == []
+    finally:
+        page.close()
+
+
+def test_a_remote_start_the_server_let_through_starts_a_page_that_has_not_heard_the_last_tick(
+    browser: Any, server: Any
+) -> None:
+    """The list's ticks reach the page on its own event stream; a remote start may come first.
+    Here the page never hears them (its readiness stream is cut and its polls answer the empty list),
+    so only the server's gate stands between the remote and the run."""
+    unchecked = get(server.base_url, "/api/readiness", headers=AUTH).body.decode()
+    assert json.loads(unchecked)["ready"] is False
+    page = browser.new_page(viewport={"width": 1200, "height": 800})
+    page.set_default_timeout(10_000)
+    errors: list[str] = []
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    page.route("**/api/events?role=remote*", lambda route: route.abort())
+    page.route(
+        "**/api/readiness*",
+        lambda route: route.fulfill(status=200, content_type="application/json", body=unchecked)
+        if route.request.method == "GET"
+        else route.continue_(),
+    )
+    try:
+        page.goto(f"{server.urls['display']}&px_per_mm={PX_PER_MM}")
+        page.wait_for_function("document.body.dataset.ready === '1' && !!window.ozomapf.readiness?.state()")
+        count(page, "0/3")
+        page.evaluate("window.ozomapf.start()")  # the page's own start keeps its gate
+        assert phase(page) == "ready"
+        assert post(server.base_url, "/api/remote", {"command": "start"}, headers=AUTH).status == 409
+        assert post(server.base_url, "/api/readiness", {"all": True}, headers=AUTH).json()["ready"]
+        deadline_polls = 100
+        while post(server.base_url, "/api/remote", {"command": "pause"}, headers=AUTH).json()["listeners"] < 1:
+            deadline_polls -= 1
+            assert deadline_polls > 0, "the display never listened to the remote"
+            page.wait_for_timeout(100)
+        assert post(server.base_url, "/api/remote", {"command": "start"}, headers=AUTH).status == 200
+        page.wait_for_function("window.ozomapf.state().running")
+        count(page, "0/3")  # it still has not heard the ticks: the server's gate decided
         assert errors == []
     finally:
         page.close()

@@ -96,12 +96,17 @@ function boot({ show, served, arena }) {
   });
 
   // The actions, for the controls, the remote control and tests.
+  // A run begins; the readiness gate is before it (actions.start, or the server's for the remote).
+  const beginRun = () => {
+    if (frozen) return;
+    wakeLock.enable();
+    player.start();
+  };
   const actions = {
     start: () => {
       if (frozen) return;
       if (readiness && !readiness.allowsStart()) return readiness.refuse();
-      wakeLock.enable();
-      player.start();
+      beginRun();
     },
     pause: () => player.pause(),
     reset: () => {
@@ -184,8 +189,10 @@ function boot({ show, served, arena }) {
 
   if (arena) api.arena = arena;
   if (served && !frozen) {
-    // On an arena the server applies remote commands to the one timeline itself.
-    const hooks = arena ? { ...api, start: undefined, pause: undefined, reset: undefined } : api;
+    // On an arena the server applies remote commands to the one timeline itself. A remote start
+    // has passed the server's readiness gate (POST /api/remote refuses it otherwise), which is the
+    // list's one source of truth: this page's copy of the list may not have heard the last tick yet.
+    const hooks = arena ? { ...api, start: undefined, pause: undefined, reset: undefined } : { ...api, start: beginRun };
     import("../common/remote-client.js")
       .then((m) => {
         const remote = m.connectRemote(hooks);

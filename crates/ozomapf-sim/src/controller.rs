@@ -55,7 +55,7 @@ pub struct DetachedIo {
     color_noise: ColorNoise,
     line_speed_mm_s: f64,
     direction: Direction,
-    misread: bool,
+    read: Option<Color>,
 }
 
 impl DetachedIo {
@@ -68,15 +68,17 @@ impl DetachedIo {
             color_noise: io.cfg.color.clone(),
             line_speed_mm_s: io.firmware.line_speed_mm_s,
             direction: io.firmware.direction,
-            misread: false,
+            read: None,
         }
     }
 
-    /// Puts what the program changed (the colour noise drawn, whether it misread a colour, the
+    /// Puts what the program changed (the colour noise drawn, the colour it read, the
     /// line-following speed and the picked direction) back into `io`.
     pub fn attach(self, io: &mut ProgramIo<'_>) {
         io.noise.color_rng = self.color_rng;
-        io.firmware.misread_now |= self.misread;
+        if self.read.is_some() {
+            io.firmware.read_now = self.read;
+        }
         io.firmware.line_speed_mm_s = self.line_speed_mm_s;
         io.firmware.direction = self.direction;
     }
@@ -85,7 +87,7 @@ impl DetachedIo {
 impl Robot for DetachedIo {
     fn surface_color(&mut self) -> Color {
         let read = read_color(self.reading.color, &mut self.color_rng, &self.color_noise);
-        self.misread |= read != self.reading.color;
+        self.read = Some(read);
         read
     }
 

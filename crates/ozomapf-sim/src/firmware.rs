@@ -114,12 +114,13 @@ pub struct Firmware {
     pub misoriented: u32,
     pub last_misoriented_s: f64,
     followed_since_misoriented_mm: f64,
-    /// Whether the program's colour reading in this step was not the colour under the sensor
-    /// (noise), and when that last happened (`-inf` if never): the robot then set its speed from
-    /// a colour that is not its line's, which a watcher sees as a robot speeding up or slowing
-    /// down against its line at a bar.
-    pub misread_now: bool,
-    pub last_misread_s: f64,
+    /// The colour the program read in this step, if it read one; and its last reading: when,
+    /// the colour, and whether a line was under the line sensors then (a reading at a bar; a
+    /// watcher sees it in the speed the robot drives at after the bar).
+    pub read_now: Option<Color>,
+    pub last_read_s: f64,
+    pub last_read: Color,
+    pub last_read_on_line: bool,
 }
 
 /// Curvature times 26 mm above which a line end is reached on a turn.
@@ -160,8 +161,10 @@ impl Firmware {
             misoriented: 0,
             last_misoriented_s: f64::NEG_INFINITY,
             followed_since_misoriented_mm: 0.0,
-            misread_now: false,
-            last_misread_s: f64::NEG_INFINITY,
+            read_now: None,
+            last_read_s: f64::NEG_INFINITY,
+            last_read: Color::White,
+            last_read_on_line: false,
         }
     }
 
@@ -200,8 +203,8 @@ pub fn control(robot: &mut SimRobot, params: &RobotParams, cfg: &NoiseConfig, t_
             ProgramIo { reading: &reading, firmware: fw, noise: &mut robot.noise, cfg, layout: &params.sensors };
         let action = robot.controller.step(&mut io);
         let fw = &mut robot.firmware;
-        if std::mem::take(&mut fw.misread_now) {
-            fw.last_misread_s = t_s;
+        if let Some(c) = fw.read_now.take() {
+            (fw.last_read_s, fw.last_read, fw.last_read_on_line) = (t_s, c, reading.line_mask != 0);
         }
         fw.activity = match action {
             Action::FollowLineToIntersection => Activity::Follow { started: false, leaving: false },

@@ -10,9 +10,10 @@
 //! [`shapes`] (point-in-shape geometry), [`surface`] ("what is drawn at p at t": [`World`],
 //! [`ShowWorld`]), [`drive`] (differential drive), [`sensors`], [`robot`] (parameters, state,
 //! the program's view), [`controller`] (what decides a robot's actions), [`firmware`] (line following, intersections, U-turn code), [`noise`],
-//! [`collision`], [`outcome`] (the referee), [`trace`] (replay), [`runner`] ([`simulate`],
+//! [`collision`], [`causes`] (what caused a failure), [`outcome`] (the referee), [`trace`] (replay), [`runner`] ([`simulate`],
 //! [`run_many`]), [`closed_loop`] (the execution monitor and its holds, docs/closed-loop.md).
 
+pub mod causes;
 pub mod classify;
 pub mod closed_loop;
 pub mod collision;

@@ -34,36 +34,57 @@
 //! where it was; where the way out and the way back of a U-turn overlap, the one nearer to where
 //! the robot should be, half a trail behind the planned position).
 
-use crate::classify::is_line;
+use crate::causes::{Cause, CauseLog};
+use crate::classify::{classify, is_line};
 use crate::collision::{Blocked, ContactSpan};
 use crate::drive::Pose;
 use crate::sensors::Reading;
 use crate::shapes::nearest_s;
+use ozomapf_program::Color;
 use ozomapf_show::primitive::{normalize_deg, piece_at};
-use ozomapf_show::segment::SegmentEnds;
+use ozomapf_show::segment::{Band, SegmentEnds};
 use ozomapf_show::{Point, Show};
 use serde::{Deserialize, Serialize};
 
-/// What a watcher sees of a robot's detections, per robot: when it last drove over a bar
-/// without reading it (its LED does not change), when a wait on a turn last left it turned
-/// across its line, if it has not found its line again since, and when it last set its speed
-/// from a colour misread (`-inf`: never).
+/// What a watcher sees of a robot's detections, per robot, at a look: when it last drove over a
+/// bar without reading it (its speed does not change there), when a wait on a turn last left it
+/// turned across its line (if it has not found its line again since), and the program's last
+/// colour reading (when, the colour, whether a line was under the line sensors: a reading at a
+/// bar, seen in the speed it drives at after the bar). `-inf`: never.
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub struct Marks {
     pub missed_bar_s: f64,
     pub misoriented_s: f64,
-    /// When it last set its speed from a colour misread at a bar.
-    pub misread_s: f64,
+    pub read_s: f64,
+    pub read: Color,
+    pub read_on_line: bool,
+}
+
+impl Default for Marks {
+    fn default() -> Self {
+        Marks::NONE
+    }
 }
 
 impl Marks {
-    /// No detection went wrong.
-    pub const NONE: Marks =
-        Marks { missed_bar_s: f64::NEG_INFINITY, misoriented_s: f64::NEG_INFINITY, misread_s: f64::NEG_INFINITY };
+    /// No detection went wrong, no colour read.
+    pub const NONE: Marks = Marks {
+        missed_bar_s: f64::NEG_INFINITY,
+        misoriented_s: f64::NEG_INFINITY,
+        read_s: f64::NEG_INFINITY,
+        read: Color::White,
+        read_on_line: false,
+    };
 
     /// The marks the firmware keeps.
     pub fn of(fw: &crate::firmware::Firmware) -> Marks {
-        Marks { missed_bar_s: fw.last_missed_s, misoriented_s: fw.last_misoriented_s, misread_s: fw.last_misread_s }
+        Marks {
+            missed_bar_s: fw.last_missed_s,
+            misoriented_s: fw.last_misoriented_s,
+            read_s: fw.last_read_s,
+            read: fw.last_read,
+            read_on_line: fw.last_read_on_line,
+        }
     }
 }
 
@@ -93,9 +114,10 @@ pub struct JudgeParams {
     pub observe_dt_s: f64,
     /// An episode ends when the robot has been back to normal this long (0.5 s).
     pub recover_s: f64,
-    /// A failure beginning this soon after a contact (or after a bar driven over unread) is put
-    /// down to it (3 s).
-    pub contact_window_s: f64,
+    /// A colour read at a bar is right when its line shows that colour somewhere this far ahead
+    /// of the body centre along its path (15 mm, the front half of the body, where the sensors
+    /// are: the referee does not know exactly where the colour sensor is).
+    pub read_window_mm: f64,
 }
 
 impl Default for JudgeParams {
@@ -112,7 +134,7 @@ impl Default for JudgeParams {
             off_path_mm: 12.0,
             observe_dt_s: 0.02,
             recover_s: 0.5,
-            contact_window_s: 3.0,
+            read_window_mm: 15.0,
         }
     }
 }
@@ -191,6 +213,10 @@ struct Watch {
     /// tail, at most (along its path, mm; negative: never).
     ahead_mm: f64,
     behind_mm: f64,
+    /// Its marks at the last look (a change is a new detection).
+    marks: Marks,
+    /// Its detection errors and when it was back on its segment.
+    causes: CauseLog,
 }
 
 /// What the referee saw of one robot (diagnostics; the outcome is decided from the same).
@@ -209,13 +235,17 @@ pub struct Referee<'a> {
     show: &'a Show,
     params: JudgeParams,
     watch: Vec<Watch>,
+    /// The colours the robots read on the segment's bands (tail, middle, head).
+    bands: [Color; 3],
 }
 
 impl<'a> Referee<'a> {
     pub fn new(show: &'a Show, params: JudgeParams) -> Referee<'a> {
         let n = show.agents.len();
         let w = Watch { ahead_mm: f64::NEG_INFINITY, behind_mm: f64::NEG_INFINITY, ..Watch::default() };
-        Referee { show, params, watch: vec![w; n] }
+        let c = &show.colors;
+        let bands = [classify(c.tail), classify(c.middle), classify(c.head)];
+        Referee { show, params, watch: vec![w; n], bands }
     }
 
     /// What the referee saw of robot `i`.
@@ -228,8 +258,8 @@ impl<'a> Referee<'a> {
         &self.params
     }
 
-    /// Looks at robot `i` at `t_s`.
-    pub fn observe(&mut self, i: usize, t_s: f64, pose: &Pose, reading: &Reading, ends: &SegmentEnds) {
+    /// Looks at robot `i` at `t_s`; `marks`: what its detections show now ([`Marks`]).
+    pub fn observe(&mut self, i: usize, t_s: f64, pose: &Pose, reading: &Reading, ends: &SegmentEnds, marks: &Marks) {
         let agent = &self.show.agents[i];
         let p = [pose.x_mm, pose.y_mm];
         let w = &mut self.watch[i];
@@ -280,6 +310,9 @@ impl<'a> Referee<'a> {
             && !w.lost.on
             && !w.wrong_heading.on
             && !w.off_path.on;
+        detections(w, marks, p, s, ends, &self.bands, pr.read_window_mm);
+        // Back on its segment: normal, its body centre between the segment's tail and head.
+        w.causes.look(t_s, normal && s >= ends.tail && s <= ends.head);
         let recovered = w.normal.hold(normal, t_s, p, pr.recover_s);
         if recovered && w.open.as_ref().is_some_and(|e| e.class != FailureClass::Collision) {
             w.open = None;
@@ -335,16 +368,8 @@ impl<'a> Referee<'a> {
         }
     }
 
-    /// The outcome at the end of the run: `contacts` every contact of the run, `marks` per robot
-    /// what went wrong with its detections ([`Marks`]).
-    pub fn outcome(
-        &self,
-        poses: &[Pose],
-        readings: &[Reading],
-        t_s: f64,
-        contacts: &[ContactSpan],
-        marks: &[Marks],
-    ) -> Outcome {
+    /// The outcome at the end of the run: `contacts` every contact of the run.
+    pub fn outcome(&self, poses: &[Pose], readings: &[Reading], t_s: f64, contacts: &[ContactSpan]) -> Outcome {
         let tile = self.show.display.tile_mm;
         let pr = &self.params;
         let mut decided: Option<Event> = None;
@@ -354,7 +379,7 @@ impl<'a> Referee<'a> {
             if d <= pr.goal_tolerance_mm {
                 continue;
             }
-            let e = self.failure_of(i, d, pose, readings.get(i), t_s, contacts, marks.get(i).copied());
+            let e = self.failure_of(i, d, pose, readings.get(i), t_s, contacts);
             if decided.as_ref().is_none_or(|x| e.t_s < x.t_s) {
                 decided = Some(e);
             }
@@ -372,8 +397,10 @@ impl<'a> Referee<'a> {
         }
     }
 
-    /// The failure of robot `i`, which ended `d_mm` from its goal.
-    #[allow(clippy::too_many_arguments)]
+    /// The failure of robot `i`, which ended `d_mm` from its goal: its open episode (or, with
+    /// none, its end off its goal), put down to the first cause still live when it began
+    /// ([`CauseLog::first_live`]): a contact makes it a collision, a detection error an incorrect
+    /// detection; a lost line with neither stays a lost line.
     fn failure_of(
         &self,
         i: usize,
@@ -382,78 +409,86 @@ impl<'a> Referee<'a> {
         reading: Option<&Reading>,
         t_end_s: f64,
         contacts: &[ContactSpan],
-        marks: Option<Marks>,
     ) -> Event {
-        let pr = &self.params;
-        let window = pr.contact_window_s;
         let ended = format!("ended {d_mm:.0} mm from its goal");
-        let Some(e) = self.watch[i].open.clone() else {
-            // No episode: it stopped short, or was pushed off after a contact.
-            if let Some(c) = contacts.iter().rev().find(|c| c.other(i).is_some()) {
+        let w = &self.watch[i];
+        if let Some(e) = w.open.as_ref().filter(|e| e.class == FailureClass::Collision) {
+            return Event { detail: format!("{}, {ended}", e.detail), ..e.clone() };
+        }
+        let began_s = w.open.as_ref().map_or(t_end_s, |e| e.t_s);
+        let then = w.open.as_ref().map_or_else(String::new, |e| format!(", then {}", e.detail));
+        let cause = w.causes.first_live(i, began_s, contacts, self.params.observe_dt_s);
+        // An episode that is itself a wrong detection (facing the wrong way, on another line) is
+        // put down to a contact only.
+        let own_detection = w.open.as_ref().is_some_and(|e| e.class == FailureClass::IncorrectDetection);
+        match cause {
+            Some(Cause::Contact(c)) => {
                 let j = c.other(i).unwrap_or(i);
-                return Event {
+                Event {
                     class: FailureClass::Collision,
                     robot: i,
                     t_s: c.from_s,
                     at: c.at,
-                    detail: format!("touched robot {j} at {:.2} s, {ended}", c.from_s),
-                };
+                    detail: format!("touched robot {j} at {:.2} s{then}; {ended}", c.from_s),
+                }
             }
-            let line = reading.is_some_and(|r| r.any_line() || is_line(r.color));
-            let across = marks.is_some_and(|m| m.misoriented_s.is_finite());
-            return Event {
-                class: if line || across { FailureClass::IncorrectDetection } else { FailureClass::LostLine },
-                robot: i,
-                t_s: t_end_s,
-                at: [pose.x_mm, pose.y_mm],
-                detail: ended,
-            };
-        };
-        if e.class == FailureClass::Collision {
-            return Event { detail: format!("{}, {ended}", e.detail), ..e };
-        }
-        // A contact under way when it began, or ended less than the window before.
-        let bump = contacts
-            .iter()
-            .filter(|c| c.other(i).is_some())
-            .find(|c| c.from_s <= e.t_s + pr.observe_dt_s && c.to_s >= e.t_s - window);
-        if let Some(c) = bump {
-            let j = c.other(i).unwrap_or(i);
-            return Event {
-                class: FailureClass::Collision,
-                robot: i,
-                t_s: c.from_s,
-                at: c.at,
-                detail: format!("touched robot {j} at {:.2} s, then {}; {ended}", c.from_s, e.detail),
-            };
-        }
-        let marks = marks.unwrap_or(Marks::NONE);
-        if e.class == FailureClass::LostLine && marks.misoriented_s.is_finite() && marks.misoriented_s <= e.t_s {
-            let m = marks.misoriented_s;
-            return Event {
+            Some(Cause::Detection(d)) if !own_detection => Event {
                 class: FailureClass::IncorrectDetection,
-                detail: format!("stood across its line after a wait on a turn at {m:.2} s, then {}; {ended}", e.detail),
-                ..e
-            };
+                robot: i,
+                t_s: d.t_s,
+                at: d.at,
+                detail: format!("{} at {:.2} s{then}; {ended}", d.what, d.t_s),
+            },
+            _ => match &w.open {
+                Some(e) => Event { detail: format!("{}; {ended}", e.detail), ..e.clone() },
+                None => {
+                    // No episode and no cause: it stopped short of its goal.
+                    let line = reading.is_some_and(|r| r.any_line() || is_line(r.color));
+                    Event {
+                        class: if line { FailureClass::IncorrectDetection } else { FailureClass::LostLine },
+                        robot: i,
+                        t_s: t_end_s,
+                        at: [pose.x_mm, pose.y_mm],
+                        detail: ended,
+                    }
+                }
+            },
         }
-        if e.class == FailureClass::LostLine {
-            if let Some(m) = Some(marks.missed_bar_s).filter(|m| *m <= e.t_s && *m >= e.t_s - window) {
-                return Event {
-                    class: FailureClass::IncorrectDetection,
-                    detail: format!("drove over a bar without reading it at {m:.2} s, then {}; {ended}", e.detail),
-                    ..e
-                };
-            }
-            if let Some(m) = Some(marks.misread_s).filter(|m| *m <= e.t_s && *m >= e.t_s - window) {
-                return Event {
-                    class: FailureClass::IncorrectDetection,
-                    detail: format!("misread the colour at a bar at {m:.2} s, then {}; {ended}", e.detail),
-                    ..e
-                };
-            }
-        }
-        Event { detail: format!("{}; {ended}", e.detail), ..e }
     }
+}
+
+/// The detections robot's marks show since the last look: a bar driven over unread, a wait on a
+/// turn that left it across its line, a colour read at a bar (on a line) that its line does not
+/// show within `window_mm` ahead of its body centre `s` (a wrong one), or does (a correct one).
+fn detections(w: &mut Watch, marks: &Marks, p: Point, s: f64, ends: &SegmentEnds, bands: &[Color; 3], window_mm: f64) {
+    let seen = std::mem::replace(&mut w.marks, *marks);
+    if marks.missed_bar_s > seen.missed_bar_s {
+        w.causes.error(marks.missed_bar_s, p, "drove over a bar without reading it".into(), false);
+    }
+    if marks.misoriented_s.is_finite() && marks.misoriented_s != seen.misoriented_s {
+        w.causes.error(marks.misoriented_s, p, "stood across its line after a wait on a turn".into(), true);
+    }
+    if marks.read_s > seen.read_s && marks.read_on_line {
+        if line_shows(marks.read, s, s + window_mm, ends, bands) {
+            w.causes.correct_reading(marks.read_s);
+        } else {
+            let own = Band::of(s + window_mm / 2.0, ends).map_or(Color::White, |b| bands[b as usize]);
+            let what = format!("read {} at a bar where its line is {}", marks.read.name(), own.name());
+            w.causes.error(marks.read_s, p, what, false);
+        }
+    }
+}
+
+/// Whether the robot's own line shows `color` somewhere in `[s0, s1]` along its path (white
+/// where its segment does not reach).
+fn line_shows(color: Color, s0: f64, s1: f64, ends: &SegmentEnds, bands: &[Color; 3]) -> bool {
+    if color == Color::White {
+        return s0 < ends.tail || s1 > ends.head;
+    }
+    Band::ALL.iter().zip(bands).any(|(b, c)| {
+        let (a, z) = b.range(ends);
+        *c == color && a < z && a <= s1 && z >= s0
+    })
 }
 
 #[cfg(test)]
@@ -479,18 +514,25 @@ mod tests {
 
     /// Where a robot riding its segment 8 mm behind the planned position is at `t_s`.
     fn riding(show: &Show, i: usize, t_s: f64) -> Pose {
+        lagging(show, i, t_s, 8.0)
+    }
+
+    /// Where a robot riding its segment `lag_mm` behind the planned position is at `t_s`.
+    fn lagging(show: &Show, i: usize, t_s: f64, lag_mm: f64) -> Pose {
         let a = &show.agents[i];
-        let s = (a.keyframes.p.eval(t_s) - 8.0).max(0.0);
+        let s = (a.keyframes.p.eval(t_s) - lag_mm).max(0.0);
         let prim = piece_at(&a.path, s).expect("piece");
         let q = prim.point_at(s);
         Pose { x_mm: q[0], y_mm: q[1], theta_rad: prim.heading_deg_at(s).to_radians() }
     }
 
-    /// Runs the referee over a whole run: `robot(i, t)` gives each robot's pose and reading.
+    /// Runs the referee over a whole run: `robot(i, t)` gives each robot's pose and reading;
+    /// `marks[i]` robot i's detections, each seen from its time on (a mark in the future is
+    /// not seen yet).
     fn judge(
         show: &Show,
         contacts: &[ContactSpan],
-        missed: &[Marks],
+        marks: &[Vec<Marks>],
         blocked: Option<Blocked>,
         robot: impl Fn(usize, f64) -> (Pose, Reading),
     ) -> Outcome {
@@ -503,7 +545,8 @@ mod tests {
             let t = k as f64 * dt;
             for (i, l) in last.iter_mut().enumerate() {
                 *l = robot(i, t);
-                r.observe(i, t, &l.0, &l.1, &show.agents[i].keyframes.at(t.min(show.timeline.t_end_s)));
+                let m = marks.get(i).map_or(Marks::NONE, |m| seen_at(m, t));
+                r.observe(i, t, &l.0, &l.1, &show.agents[i].keyframes.at(t.min(show.timeline.t_end_s)), &m);
             }
             if let Some(b) = blocked.filter(|b| (t - b.since_s - 1.1).abs() < dt / 2.0) {
                 r.collision(&b);
@@ -511,12 +554,39 @@ mod tests {
         }
         let poses: Vec<Pose> = last.iter().map(|l| l.0).collect();
         let readings: Vec<Reading> = last.iter().map(|l| l.1).collect();
-        r.outcome(&poses, &readings, t_stop, contacts, missed)
+        r.outcome(&poses, &readings, t_stop, contacts)
+    }
+
+    /// What a robot's detections show at `t_s`: each kind's latest mark that is not in the future.
+    fn seen_at(marks: &[Marks], t_s: f64) -> Marks {
+        let mut m = Marks::NONE;
+        for x in marks {
+            if x.missed_bar_s <= t_s {
+                m.missed_bar_s = m.missed_bar_s.max(x.missed_bar_s);
+            }
+            if x.misoriented_s <= t_s {
+                m.misoriented_s = m.misoriented_s.max(x.misoriented_s);
+            }
+            if x.read_s <= t_s && x.read_s > m.read_s {
+                (m.read_s, m.read, m.read_on_line) = (x.read_s, x.read, x.read_on_line);
+            }
+        }
+        m
+    }
+
+    /// A colour read at a bar at `t_s`.
+    fn read(t_s: f64, color: Color) -> Marks {
+        Marks { read_s: t_s, read: color, read_on_line: true, ..Marks::NONE }
     }
 
     /// A robot that drove over a bar unread at `t_s`.
-    fn bar(t_s: f64) -> Marks {
-        Marks { missed_bar_s: t_s, ..Marks::NONE }
+    fn bar(t_s: f64) -> Vec<Marks> {
+        vec![Marks { missed_bar_s: t_s, ..Marks::NONE }]
+    }
+
+    /// No marks.
+    fn none() -> Vec<Marks> {
+        Vec::new()
     }
 
     fn failure(o: &Outcome) -> (FailureClass, usize, f64) {
@@ -538,7 +608,7 @@ mod tests {
     #[test]
     fn robots_riding_their_segments_succeed() {
         let show = two_rows();
-        let o = judge(&show, &[], &[Marks::NONE; 2], None, |i, t| (riding(&show, i, t), ON_LINE));
+        let o = judge(&show, &[], &[none(), none()], None, |i, t| (riding(&show, i, t), ON_LINE));
         // At the end the robots stand 8 mm short of the goal centre, within the tolerance.
         assert_eq!(o, Outcome::Success);
     }
@@ -546,7 +616,7 @@ mod tests {
     #[test]
     fn a_robot_that_stops_loses_its_line() {
         let show = two_rows();
-        let o = judge(&show, &[], &[Marks::NONE; 2], None, |i, t| {
+        let o = judge(&show, &[], &[none(), none()], None, |i, t| {
             if i == 1 {
                 stuck(&show, i, t, 3.0, NO_LINE)
             } else {
@@ -565,7 +635,7 @@ mod tests {
         let show = two_rows();
         // Robot 0 loses its line from 1 to 3.5 s (an episode: longer than lost_s), then rides
         // on to its goal; robot 1 turns round at 6 s (a doubled U-turn, say) and stays.
-        let o = judge(&show, &[], &[Marks::NONE; 2], None, |i, t| {
+        let o = judge(&show, &[], &[none(), none()], None, |i, t| {
             if i == 0 {
                 let mut p = riding(&show, 0, t);
                 if (1.0..3.5).contains(&t) {
@@ -602,15 +672,15 @@ mod tests {
                 (riding(&show, i, t), ON_LINE)
             }
         };
-        let o = judge(&show, &[bump], &[Marks::NONE; 2], None, push);
+        let o = judge(&show, &[bump], &[none(), none()], None, push);
         let (class, robot, t) = failure(&o);
         assert_eq!((class, robot, t), (FailureClass::Collision, 0, 4.0));
         // The same failure without the contact is a lost line.
-        let o = judge(&show, &[], &[Marks::NONE; 2], None, push);
+        let o = judge(&show, &[], &[none(), none()], None, push);
         assert_eq!(failure(&o).0, FailureClass::LostLine);
         // A contact long before it is not its cause.
         let early = ContactSpan { from_s: 0.5, to_s: 0.6, ..bump };
-        let o = judge(&show, &[early], &[Marks::NONE; 2], None, push);
+        let o = judge(&show, &[early], &[none(), none()], None, push);
         assert_eq!(failure(&o).0, FailureClass::LostLine);
     }
 
@@ -622,41 +692,123 @@ mod tests {
         let wedge = ContactSpan { a: 0, b: 1, from_s: 5.0, to_s: 20.0, at: b.at, blocked: true };
         let hold =
             |i: usize, t: f64| if i == 1 { stuck(&show, 1, t, 5.0, ON_LINE) } else { (riding(&show, i, t), ON_LINE) };
-        let o = judge(&show, &[wedge], &[Marks::NONE; 2], Some(b), hold);
+        let o = judge(&show, &[wedge], &[none(), none()], Some(b), hold);
         assert_eq!(failure(&o), (FailureClass::Collision, 1, 5.0));
         // Without the block event, the contact alone decides it.
-        let o = judge(&show, &[wedge], &[Marks::NONE; 2], None, hold);
+        let o = judge(&show, &[wedge], &[none(), none()], None, hold);
         assert_eq!(failure(&o).0, FailureClass::Collision);
+    }
+
+    /// Robot 1 stops at 3 s where it is and loses its line; robot 0 rides on.
+    fn robot_1_stops(show: &Show) -> impl Fn(usize, f64) -> (Pose, Reading) + '_ {
+        |i, t| if i == 1 { stuck(show, 1, t, 3.0, NO_LINE) } else { (riding(show, i, t), ON_LINE) }
     }
 
     #[test]
     fn a_bar_driven_over_unread_then_a_lost_line_is_an_incorrect_detection() {
         let show = two_rows();
-        let stop =
-            |i: usize, t: f64| if i == 1 { stuck(&show, 1, t, 3.0, NO_LINE) } else { (riding(&show, i, t), ON_LINE) };
-        let o = judge(&show, &[], &[Marks::NONE, bar(2.5)], None, stop);
-        let (class, robot, _) = failure(&o);
+        let stop = robot_1_stops(&show);
+        let o = judge(&show, &[], &[none(), bar(2.5)], None, &stop);
+        let (class, robot, t) = failure(&o);
         assert_eq!((class, robot), (FailureClass::IncorrectDetection, 1));
+        // The failure began with the bar, where the robot was then.
+        assert!((t - 2.5).abs() < 1e-9, "{t}");
         let Outcome::Failure { detail, .. } = o else { unreachable!() };
-        assert!(detail.contains("without reading it at 2.50 s"), "{detail}");
-        // A bar missed long before (or by the other robot) is not the cause.
-        let o = judge(&show, &[], &[bar(2.5), bar(-5.0)], None, stop);
+        assert!(detail.contains("without reading it at 2.50 s, then no line"), "{detail}");
+        // However much later (the line is lost at 4.3 s), as long as no correct reading came in
+        // between; a bar missed by the other robot, which rides on, is not the cause.
+        let o = judge(&show, &[], &[none(), bar(0.2)], None, &stop);
+        assert_eq!(failure(&o).0, FailureClass::IncorrectDetection);
+        let o = judge(&show, &[], &[bar(2.5), none()], None, &stop);
         assert_eq!(failure(&o).0, FailureClass::LostLine);
-        // A colour misread at a bar just before is a detection gone wrong too; long before, not.
-        let misread = |t_s: f64| Marks { misread_s: t_s, ..Marks::NONE };
-        let o = judge(&show, &[], &[Marks::NONE, misread(2.0)], None, stop);
-        let Outcome::Failure { class, detail, .. } = o else { panic!("a success") };
-        assert_eq!(class, FailureClass::IncorrectDetection);
-        assert!(detail.contains("misread the colour at a bar at 2.00 s"), "{detail}");
-        let o = judge(&show, &[], &[Marks::NONE, misread(-5.0)], None, stop);
+        // Recovered: a correct reading at the next bar (its line is blue at its front, riding
+        // 8 mm behind the planned position) while back on its segment: then it is a lost line.
+        let fixed = vec![Marks { missed_bar_s: 1.0, ..Marks::NONE }, read(1.5, Color::Blue)];
+        let o = judge(&show, &[], &[none(), fixed], None, &stop);
         assert_eq!(failure(&o).0, FailureClass::LostLine);
+    }
+
+    #[test]
+    fn a_wrong_colour_read_at_a_bar_then_a_lost_line_is_an_incorrect_detection() {
+        let show = two_rows();
+        let stop = robot_1_stops(&show);
+        // Green is no colour of its line: a misread (or the colour sensor off its line).
+        let o = judge(&show, &[], &[none(), vec![read(2.0, Color::Green)]], None, &stop);
+        let Outcome::Failure { class, robot, detail, .. } = o else { panic!("a success") };
+        assert_eq!((class, robot), (FailureClass::IncorrectDetection, 1));
+        assert!(detail.contains("read green at a bar where its line is blue at 2.00 s"), "{detail}");
+        // Its line's own colour is a correct reading; a colour read at a line end (no line under
+        // the line sensors) is none at a bar.
+        let o = judge(&show, &[], &[none(), vec![read(2.0, Color::Blue)]], None, &stop);
+        assert_eq!(failure(&o).0, FailureClass::LostLine);
+        let end = Marks { read_on_line: false, ..read(2.0, Color::Green) };
+        let o = judge(&show, &[], &[none(), vec![end]], None, &stop);
+        assert_eq!(failure(&o).0, FailureClass::LostLine);
+        // Set right at the next bar while on its segment: recovered, a lost line.
+        let fixed = vec![read(1.0, Color::Green), read(1.5, Color::Blue)];
+        let o = judge(&show, &[], &[none(), fixed], None, &stop);
+        assert_eq!(failure(&o).0, FailureClass::LostLine);
+        // Set right, but behind its segment then and never back on it: still the misread's.
+        let behind = |i: usize, t: f64| {
+            if i == 0 {
+                return (riding(&show, 0, t), ON_LINE);
+            }
+            // From 1 s on it falls back 20 mm/s (slower after the misread), reading a line until
+            // 4 s (its segment's tail passes it at about 2.5 s), then none.
+            let lag = 8.0 + 20.0 * (t - 1.0).max(0.0);
+            (lagging(&show, 1, t, lag), if t < 4.0 { ON_LINE } else { NO_LINE })
+        };
+        let late = vec![read(1.0, Color::Green), read(3.0, Color::Red)];
+        let o = judge(&show, &[], &[none(), late], None, behind);
+        assert_eq!(failure(&o), (FailureClass::IncorrectDetection, 1, 1.0));
+    }
+
+    #[test]
+    fn a_robot_pushed_behind_its_segment_is_a_collision_however_much_later() {
+        let show = two_rows();
+        // Robot 1 bumps robot 0 from 2 to 2.2 s and pushes it 52 mm back, behind its segment's
+        // tail; robot 0 crawls on some line there until 6 s (4 s after the contact), then none.
+        let bump = ContactSpan { a: 0, b: 1, from_s: 2.0, to_s: 2.2, at: [100.0, 52.0], blocked: false };
+        let show = &show;
+        let pushed = |catch_up: bool| {
+            move |i: usize, t: f64| {
+                if i == 1 {
+                    return (riding(show, 1, t), ON_LINE);
+                }
+                let mut lag = 8.0 + 260.0 * (t - 2.0).clamp(0.0, 0.2);
+                if catch_up {
+                    // It catches up from 3 to 4 s, rides on its segment, and falls back again
+                    // from 5 s.
+                    lag -= 52.0 * (t - 3.0).clamp(0.0, 1.0) - 104.0 * (t - 5.0).clamp(0.0, 0.5);
+                }
+                (lagging(show, 0, t, lag), if t < 6.0 { ON_LINE } else { NO_LINE })
+            }
+        };
+        let o = judge(show, &[bump], &[none(), none()], None, pushed(false));
+        assert_eq!(failure(&o), (FailureClass::Collision, 0, 2.0));
+        let o = judge(show, &[], &[none(), none()], None, pushed(false));
+        assert_eq!(failure(&o).0, FailureClass::LostLine);
+        // Back on its segment in between: the contact is not the cause.
+        let o = judge(show, &[bump], &[none(), none()], None, pushed(true));
+        assert_eq!(failure(&o).0, FailureClass::LostLine);
+    }
+
+    #[test]
+    fn the_first_of_a_detection_error_and_a_contact_decides() {
+        let show = two_rows();
+        let stop = robot_1_stops(&show);
+        let bump = ContactSpan { a: 0, b: 1, from_s: 2.5, to_s: 3.5, at: [150.0, 52.0], blocked: false };
+        let o = judge(&show, &[bump], &[none(), vec![read(2.0, Color::Green)]], None, &stop);
+        assert_eq!(failure(&o), (FailureClass::IncorrectDetection, 1, 2.0));
+        let o = judge(&show, &[bump], &[none(), vec![read(2.8, Color::Green)]], None, &stop);
+        assert_eq!(failure(&o), (FailureClass::Collision, 1, 2.5));
     }
 
     #[test]
     fn a_robot_that_leaves_its_path_on_a_line_is_an_incorrect_detection() {
         let show = two_rows();
         // From 2 s robot 0 rides 25 mm beside its path on some line (another robot's, say).
-        let o = judge(&show, &[], &[Marks::NONE; 2], None, |i, t| {
+        let o = judge(&show, &[], &[none(), none()], None, |i, t| {
             let mut p = riding(&show, i, t);
             if i == 0 && t >= 2.0 {
                 p.y_mm += 25.0;
@@ -672,19 +824,18 @@ mod tests {
     fn a_robot_left_across_its_line_by_a_wait_on_a_turn_is_an_incorrect_detection() {
         let show = two_rows();
         // Robot 1 stops at 3 s (a wait), is turned across its line at 3.2 s and never finds it.
-        let stop =
-            |i: usize, t: f64| if i == 1 { stuck(&show, 1, t, 3.0, NO_LINE) } else { (riding(&show, i, t), ON_LINE) };
-        let across = Marks { misoriented_s: 3.2, ..Marks::NONE };
-        let o = judge(&show, &[], &[Marks::NONE, across], None, stop);
+        let stop = robot_1_stops(&show);
+        let across = vec![Marks { misoriented_s: 3.2, ..Marks::NONE }];
+        let o = judge(&show, &[], &[none(), across.clone()], None, &stop);
         let (class, robot, _) = failure(&o);
         assert_eq!((class, robot), (FailureClass::IncorrectDetection, 1));
         let Outcome::Failure { detail, .. } = o else { unreachable!() };
         assert!(detail.contains("across its line after a wait on a turn at 3.20 s"), "{detail}");
         // The same stop without the wrong orientation is a lost line, and so is a wrong
         // orientation of the other robot.
-        let o = judge(&show, &[], &[Marks::NONE; 2], None, stop);
+        let o = judge(&show, &[], &[none(), none()], None, &stop);
         assert_eq!(failure(&o).0, FailureClass::LostLine);
-        let o = judge(&show, &[], &[across, Marks::NONE], None, stop);
+        let o = judge(&show, &[], &[across, none()], None, &stop);
         assert_eq!(failure(&o).0, FailureClass::LostLine);
     }
 }

@@ -113,9 +113,7 @@ pub(crate) fn way_in(layout: &SensorLayout, mask: u16, direction: Direction) -> 
 impl Robot for ProgramIo<'_> {
     fn surface_color(&mut self) -> Color {
         let read = read_color(self.reading.color, &mut self.noise.color_rng, &self.cfg.color);
-        if read != self.reading.color {
-            self.firmware.misread_now = true;
-        }
+        self.firmware.read_now = Some(read);
         read
     }
 

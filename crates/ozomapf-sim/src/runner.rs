@@ -217,7 +217,8 @@ pub fn simulate_hooked<'c, W: World, H: RunHook<W>>(
         }
         if k % observe_every == 0 {
             for (i, (robot, pose)) in robots.iter().zip(&poses).enumerate() {
-                referee.observe(i, t, pose, &robot.reading, &world.segment_ends(&state, i));
+                let marks = Marks::of(&robot.firmware);
+                referee.observe(i, t, pose, &robot.reading, &world.segment_ends(&state, i), &marks);
             }
         }
         if let Some(tr) = trace.as_mut().filter(|_| k % trace_every == 0) {
@@ -282,11 +283,10 @@ pub fn simulate_hooked<'c, W: World, H: RunHook<W>>(
     }
 
     let readings: Vec<Reading> = robots.iter().map(|r| r.reading).collect();
-    let marks: Vec<Marks> = robots.iter().map(|r| Marks::of(&r.firmware)).collect();
     RunResult {
         seed: opts.seed,
         run_index: opts.run_index,
-        outcome: referee.outcome(&poses, &readings, t, &contacts.log, &marks),
+        outcome: referee.outcome(&poses, &readings, t, &contacts.log),
         watch: (0..n).map(|i| referee.robot_watch(i)).collect(),
         final_poses: poses
             .iter()

@@ -1,5 +1,5 @@
 //! Why runs fail: `cargo run --release -p ozomapf-sim --example why -- MAP SEMANTICS SEED [RUN]`
-//! on the `paper` preset (`PRESET` to change), the default noise; prints every failed run's
+//! on the `paper` preset (`PRESET` to change), the default noise (`NOISE=file.toml` another); prints every failed run's
 //! outcome and, for the robot named, its speed readings (time, colour read, colour under the
 //! sensor, how far behind the planned position it was) and its distance behind the planned
 //! position every half second.
@@ -23,7 +23,10 @@ fn main() {
     let preset = std::env::var("PRESET").unwrap_or_else(|_| "paper".into());
     let show = compile(&instance, &plan, &Profile::preset(&preset).expect("preset")).expect("show");
     let program = reflex(&SpeedTable::default(), show.timeline.flash.as_ref().map(|_| Color::Red));
-    let noise = NoiseConfig::default_noise();
+    let noise = std::env::var("NOISE").map_or_else(
+        |_| NoiseConfig::default_noise(),
+        |p| NoiseConfig::from_toml(&std::fs::read_to_string(&p).expect("read"), &p).expect("noise"),
+    );
     let runs: Vec<u64> = only.map_or_else(|| (0..32).collect(), |r| vec![r]);
     for run in runs {
         let opts = SimOptions { seed, run_index: run, record_trace: true, ..SimOptions::default() };

@@ -4,10 +4,10 @@
 //! centre on its segment, between the tail and the head along its path, on its line, facing
 //! along it). A cause (such an error, or a contact with another robot) decides a failure that
 //! began after it, however much later, as long as the robot was never back on its segment in
-//! between, counted from when the cause's effect could end: for a wrong or missed reading, the
-//! next correct reading at a bar (until then the robot drives at a speed that is not its line's);
-//! for a contact, its end; for a wrong orientation, at once. A robot that got back has recovered:
-//! the cause is spent.
+//! between, counted from when the cause's effect could end: for a detection error, the next
+//! correct reading at a bar (until then the robot drives at a speed that is not its line's, or,
+//! turned across its line, has not followed it to a bar); for a contact, its end. A robot that got
+//! back has recovered: the cause is spent.
 
 use crate::collision::ContactSpan;
 use ozomapf_show::Point;
@@ -49,12 +49,9 @@ pub struct CauseLog {
 }
 
 impl CauseLog {
-    /// A detection went wrong at `t_s`; `fixed_now`: its effect ends at once (a wrong
-    /// orientation: once the robot faces along its line again it is back), else only at the
-    /// next correct reading.
-    pub fn error(&mut self, t_s: f64, at: Point, what: String, fixed_now: bool) {
-        let fixed_s = if fixed_now { t_s } else { f64::INFINITY };
-        self.errors.push(DetectionError { t_s, at, what, fixed_s });
+    /// A detection went wrong at `t_s`; its effect lasts at least until the next correct reading.
+    pub fn error(&mut self, t_s: f64, at: Point, what: String) {
+        self.errors.push(DetectionError { t_s, at, what, fixed_s: f64::INFINITY });
     }
 
     /// The robot read its line's colour at a bar at `t_s`: the speed it drives at is right again.
@@ -114,7 +111,7 @@ mod tests {
         for k in 0..10 {
             log.look(k as f64, true);
         }
-        log.error(9.5, [1.0, 2.0], "misread".into(), false);
+        log.error(9.5, [1.0, 2.0], "misread".into());
         // Back on its segment at 10 and 11, but the wrong speed was not set right yet.
         log.look(10.0, true);
         log.look(11.0, true);
@@ -126,14 +123,14 @@ mod tests {
         log.look(13.0, true);
         assert_eq!(log.first_live(0, 14.0, &[], 0.0), None);
         // An error after the failure began is no cause of it.
-        log.error(20.0, [0.0, 0.0], "late".into(), true);
+        log.error(20.0, [0.0, 0.0], "late".into());
         assert_eq!(log.first_live(0, 19.0, &[], 0.0), None);
     }
 
     #[test]
     fn the_earlier_of_a_contact_and_an_error_decides() {
         let mut log = CauseLog::default();
-        log.error(5.0, [0.0, 0.0], "missed bar".into(), false);
+        log.error(5.0, [0.0, 0.0], "missed bar".into());
         let c = contact(6.0, 6.5);
         assert!(matches!(log.first_live(0, 8.0, &[c], 0.0), Some(Cause::Detection(_))));
         let early = contact(4.0, 4.2);

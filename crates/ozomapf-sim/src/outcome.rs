@@ -110,13 +110,17 @@ pub struct JudgeParams {
     pub on_path_mm: f64,
     /// "Off the path": farther than this from it (12 mm).
     pub off_path_mm: f64,
+    /// Standing still on its line with its segment's head this far ahead of its body centre,
+    /// for longer than `incorrect_s`: it does not follow its line (20 mm: the line sensors' 8 mm
+    /// plus 12 mm).
+    pub stand_margin_mm: f64,
     /// How often the referee looks (s).
     pub observe_dt_s: f64,
     /// An episode ends when the robot has been back to normal this long (0.5 s).
     pub recover_s: f64,
-    /// A colour read at a bar is right when its line shows that colour somewhere this far ahead
-    /// of the body centre along its path (15 mm, the front half of the body, where the sensors
-    /// are: the referee does not know exactly where the colour sensor is).
+    /// A colour read at a bar is right when its line shows it within this of the body centre
+    /// along its path (15 mm, the body's radius: the referee does not know exactly where the
+    /// colour sensor is), white when its segment ends within this ahead of the centre.
     pub read_window_mm: f64,
 }
 
@@ -132,12 +136,16 @@ impl Default for JudgeParams {
             wrong_heading_deg: 100.0,
             on_path_mm: 10.0,
             off_path_mm: 12.0,
+            stand_margin_mm: 20.0,
             observe_dt_s: 0.02,
             recover_s: 0.5,
             read_window_mm: 15.0,
         }
     }
 }
+
+/// A robot that moved less than this since it began to stand stands still (mm).
+const STILL_MM: f64 = 2.0;
 
 /// The failure classes (the paper's Table 4: collision and incorrect detection; and lost line).
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -204,6 +212,7 @@ struct Watch {
     lost: Since,
     wrong_heading: Since,
     off_path: Since,
+    still: Since,
     normal: Since,
     /// The robot's current episode (from which it has not recovered yet).
     open: Option<Event>,
@@ -299,6 +308,17 @@ impl<'a> Referee<'a> {
         let wrong =
             w.wrong_heading.hold(d_own < pr.on_path_mm && heading_err > pr.wrong_heading_deg, t_s, p, pr.incorrect_s);
         let off = w.off_path.hold(d_own > pr.off_path_mm && sees_line, t_s, p, pr.incorrect_s);
+        // Standing on its line: it began to stand still (within 2 mm) on its path, a line under
+        // it, its body centre on its segment (not behind its tail: a robot that fell behind
+        // stands at the end of its line) and the segment's head more than `stand_margin_mm`
+        // ahead (a robot waiting at its segment's head stands the line sensors' 8 mm behind it),
+        // and has not moved since.
+        let still = if w.still.on {
+            crate::shapes::dist(w.still.at, p) < STILL_MM
+        } else {
+            sees_line && d_own < pr.on_path_mm && s >= ends.tail && ends.head - s > pr.stand_margin_mm
+        };
+        let stands = w.still.hold(still, t_s, p, pr.incorrect_s);
         if t_s >= 0.0 && d_own < pr.on_path_mm {
             w.ahead_mm = w.ahead_mm.max(s - ends.head);
             w.behind_mm = w.behind_mm.max(ends.tail - s);
@@ -309,8 +329,10 @@ impl<'a> Referee<'a> {
             && d_vis <= pr.lost_margin_mm
             && !w.lost.on
             && !w.wrong_heading.on
-            && !w.off_path.on;
-        detections(w, marks, p, s, ends, &self.bands, pr.read_window_mm);
+            && !w.off_path.on
+            && !w.still.on;
+        let at_code = agent.uturns.iter().any(|u| (u.s_mm - s).abs() <= pr.read_window_mm);
+        detections(w, marks, p, s, ends, &self.bands, if at_code { None } else { Some(pr.read_window_mm) });
         // Back on its segment: normal, its body centre between the segment's tail and head.
         w.causes.look(t_s, normal && s >= ends.tail && s <= ends.head);
         let recovered = w.normal.hold(normal, t_s, p, pr.recover_s);
@@ -337,6 +359,13 @@ impl<'a> Referee<'a> {
                 FailureClass::IncorrectDetection,
                 w.off_path,
                 format!("left its path ({d_own:.0} mm off) onto {whose}"),
+            ))
+        } else if stands {
+            let began = w.still.t_s;
+            Some((
+                FailureClass::IncorrectDetection,
+                w.still,
+                format!("stood on its line from {began:.2} s while its segment moved on (it did not follow it)"),
             ))
         } else if lost {
             Some((FailureClass::LostLine, w.lost, format!("no line under its sensors, its segment {d_vis:.0} mm away")))
@@ -418,9 +447,6 @@ impl<'a> Referee<'a> {
         let began_s = w.open.as_ref().map_or(t_end_s, |e| e.t_s);
         let then = w.open.as_ref().map_or_else(String::new, |e| format!(", then {}", e.detail));
         let cause = w.causes.first_live(i, began_s, contacts, self.params.observe_dt_s);
-        // An episode that is itself a wrong detection (facing the wrong way, on another line) is
-        // put down to a contact only.
-        let own_detection = w.open.as_ref().is_some_and(|e| e.class == FailureClass::IncorrectDetection);
         match cause {
             Some(Cause::Contact(c)) => {
                 let j = c.other(i).unwrap_or(i);
@@ -432,14 +458,14 @@ impl<'a> Referee<'a> {
                     detail: format!("touched robot {j} at {:.2} s{then}; {ended}", c.from_s),
                 }
             }
-            Some(Cause::Detection(d)) if !own_detection => Event {
+            Some(Cause::Detection(d)) => Event {
                 class: FailureClass::IncorrectDetection,
                 robot: i,
                 t_s: d.t_s,
                 at: d.at,
                 detail: format!("{} at {:.2} s{then}; {ended}", d.what, d.t_s),
             },
-            _ => match &w.open {
+            None => match &w.open {
                 Some(e) => Event { detail: format!("{}; {ended}", e.detail), ..e.clone() },
                 None => {
                     // No episode and no cause: it stopped short of its goal.
@@ -458,36 +484,49 @@ impl<'a> Referee<'a> {
 }
 
 /// The detections robot's marks show since the last look: a bar driven over unread, a wait on a
-/// turn that left it across its line, a colour read at a bar (on a line) that its line does not
-/// show within `window_mm` ahead of its body centre `s` (a wrong one), or does (a correct one).
-fn detections(w: &mut Watch, marks: &Marks, p: Point, s: f64, ends: &SegmentEnds, bands: &[Color; 3], window_mm: f64) {
+/// turn that left it across its line, a colour read at a bar (on a line, from t = 0 on) that is
+/// wrong or right for its line ([`reads_right`]) where its body centre is now, `s`; `window_mm`
+/// `None` where no reading is judged (on its U-turn code, which shows other colours).
+fn detections(
+    w: &mut Watch,
+    marks: &Marks,
+    p: Point,
+    s: f64,
+    ends: &SegmentEnds,
+    bands: &[Color; 3],
+    window_mm: Option<f64>,
+) {
     let seen = std::mem::replace(&mut w.marks, *marks);
     if marks.missed_bar_s > seen.missed_bar_s {
-        w.causes.error(marks.missed_bar_s, p, "drove over a bar without reading it".into(), false);
+        w.causes.error(marks.missed_bar_s, p, "drove over a bar without reading it".into());
     }
     if marks.misoriented_s.is_finite() && marks.misoriented_s != seen.misoriented_s {
-        w.causes.error(marks.misoriented_s, p, "stood across its line after a wait on a turn".into(), true);
+        w.causes.error(marks.misoriented_s, p, "stood across its line after a wait on a turn".into());
     }
-    if marks.read_s > seen.read_s && marks.read_on_line {
-        if line_shows(marks.read, s, s + window_mm, ends, bands) {
+    // Before the show starts (t < 0: the start flash, when every point is red) there is no bar.
+    let Some(window_mm) = window_mm else { return };
+    if marks.read_s > seen.read_s && marks.read_on_line && marks.read_s >= 0.0 {
+        if reads_right(marks.read, s, ends, bands, window_mm) {
             w.causes.correct_reading(marks.read_s);
         } else {
             let own = Band::of(s + window_mm / 2.0, ends).map_or(Color::White, |b| bands[b as usize]);
             let what = format!("read {} at a bar where its line is {}", marks.read.name(), own.name());
-            w.causes.error(marks.read_s, p, what, false);
+            w.causes.error(marks.read_s, p, what);
         }
     }
 }
 
-/// Whether the robot's own line shows `color` somewhere in `[s0, s1]` along its path (white
-/// where its segment does not reach).
-fn line_shows(color: Color, s0: f64, s1: f64, ends: &SegmentEnds, bands: &[Color; 3]) -> bool {
+/// Whether `color`, read at a bar by a robot whose body centre is at `s` along its path, is a
+/// colour its line shows there: a band's colour somewhere under its body (within `window_mm` of
+/// `s`: the referee does not know exactly where the colour sensor is), or white where its
+/// segment does not reach on under the front half of its body (where the sensors are).
+fn reads_right(color: Color, s: f64, ends: &SegmentEnds, bands: &[Color; 3], window_mm: f64) -> bool {
     if color == Color::White {
-        return s0 < ends.tail || s1 > ends.head;
+        return s < ends.tail || s + window_mm > ends.head;
     }
     Band::ALL.iter().zip(bands).any(|(b, c)| {
         let (a, z) = b.range(ends);
-        *c == color && a < z && a <= s1 && z >= s0
+        *c == color && a < z && a <= s + window_mm && z >= s - window_mm
     })
 }
 
@@ -802,6 +841,37 @@ mod tests {
         assert_eq!(failure(&o), (FailureClass::IncorrectDetection, 1, 2.0));
         let o = judge(&show, &[bump], &[none(), vec![read(2.8, Color::Green)]], None, &stop);
         assert_eq!(failure(&o), (FailureClass::Collision, 1, 2.5));
+    }
+
+    #[test]
+    fn a_robot_that_stands_on_its_line_while_its_segment_moves_on_is_an_incorrect_detection() {
+        let show = two_rows();
+        // Robot 1 stops at 3 s with its line under its sensors (it does not see which way its
+        // line goes, say): the paper's robot that "could not follow the path segment that
+        // reappeared underneath it".
+        let o = judge(&show, &[], &[none(), none()], None, |i, t| {
+            if i == 1 {
+                stuck(&show, 1, t, 3.0, ON_LINE)
+            } else {
+                (riding(&show, i, t), ON_LINE)
+            }
+        });
+        let Outcome::Failure { class, robot, t_s, detail, .. } = o else { panic!("a success") };
+        assert_eq!((class, robot), (FailureClass::IncorrectDetection, 1), "{detail}");
+        assert!(detail.contains("stood on its line from"), "{detail}");
+        // It began when its segment's head was 20 mm ahead of it: it stopped 8 mm behind it.
+        assert!(t_s > 3.0 && t_s < 4.0, "{t_s}");
+        // Standing at the end of its line after falling behind its segment is a lost line: from
+        // 1 s on it falls back 20 mm/s, and stops at 4 s, 20 mm behind its tail, on the last of
+        // its line.
+        let o = judge(&show, &[], &[none(), none()], None, |i, t| {
+            if i == 0 {
+                return (riding(&show, 0, t), ON_LINE);
+            }
+            let lag = 8.0 + 20.0 * (t.min(4.0) - 1.0).max(0.0);
+            (lagging(&show, 1, t.min(4.0), lag), if t < 4.5 { ON_LINE } else { NO_LINE })
+        });
+        assert_eq!(failure(&o).0, FailureClass::LostLine);
     }
 
     #[test]

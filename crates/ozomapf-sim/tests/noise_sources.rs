@@ -39,26 +39,23 @@ fn strong_slowing_on_curves_loses_the_line() {
 }
 
 #[test]
-fn colour_misreads_lose_the_line() {
+fn colour_misreads_are_incorrect_detections() {
+    // A robot that reads a colour at a bar that its line does not show sets a wrong speed: the
+    // line it loses afterwards (never set right and back on its segment in between) is an
+    // incorrect detection, as the paper counts a speed not updated.
     let noise = NoiseConfig::only(|n| n.color = ColorNoise { enabled: true, misread_p: 0.9 });
-    assert_all(classes("rotation", Semantics::Standard, &reflex_program(), &noise), FailureClass::LostLine);
+    assert_all(classes("rotation", Semantics::Standard, &reflex_program(), &noise), FailureClass::IncorrectDetection);
 }
 
 #[test]
-fn missed_intersections_lose_the_line() {
+fn missed_intersections_are_incorrect_detections() {
+    // A robot that never reads a bar keeps its first speed (the paper: "failed to detect an
+    // intersection and update its speed"); the referee sees it drive over the bars without
+    // reading them, and the line it loses is put down to the first of them, however much later.
     let noise = NoiseConfig::only(|n| n.intersection = IntersectionNoise { enabled: true, miss_p: 1.0 });
-    assert_all(classes("rotation", Semantics::Standard, &reflex_program(), &noise), FailureClass::LostLine);
-}
-
-#[test]
-fn missed_intersections_on_ordering_are_incorrect_detections() {
-    // On ordering (standard) a robot that never reads a bar keeps its first speed; the first
-    // robot to fail loses its line within `contact_window_s` of a bar it drove over unread: an
-    // intersection missed, an incorrect detection in the paper's classes (the referee sees the
-    // robot drive over the bar without reading it). On rotation (above) the robots lose the line
-    // longer after their last bar: lost line.
-    let noise = NoiseConfig::only(|n| n.intersection = IntersectionNoise { enabled: true, miss_p: 1.0 });
-    assert_all(classes("ordering", Semantics::Standard, &reflex_program(), &noise), FailureClass::IncorrectDetection);
+    for name in ["rotation", "ordering"] {
+        assert_all(classes(name, Semantics::Standard, &reflex_program(), &noise), FailureClass::IncorrectDetection);
+    }
 }
 
 #[test]

@@ -1,8 +1,8 @@
 """The twin against the paper's Table 4 (issue 12's done-when): ``ozomapf experiment --preset paper
 --runs 32`` pooled over three seeds the calibration did not fit on (it fitted on 100 and 101,
 docs/twin.md "Calibration"), with the default noise. The oracle is the paper: each row's success
-rate within the paper's 95 % Wilson interval, and ordering_m2u's failures mostly incorrect
-detections (the paper's 8 of 8)."""
+rate within the paper's 95 % Wilson interval, and the failures of ordering_m2u and rotation mostly
+incorrect detections (the paper's 8 of 8 and 3 of 3)."""
 
 from __future__ import annotations
 
@@ -42,8 +42,11 @@ def test_table4_on_the_paper_preset_lies_within_the_papers_intervals(cli: Cli, t
         if not lo <= row.success / row.runs <= hi:
             outside.append(f"{name}: {row.success}/{row.runs} outside {lo:.3f}-{hi:.3f}")
     assert not outside, outside
-    m2u = pooled["ordering_m2u"]
-    assert m2u.incorrect_detection > (m2u.fail - m2u.incorrect_detection), m2u.to_json()
+    # The failures of ordering_m2u (the paper's 8 of 8) and of rotation (3 of 3) are mostly
+    # incorrect detections.
+    for name in ("ordering_m2u", "rotation"):
+        row = pooled[name]
+        assert row.incorrect_detection > (row.fail - row.incorrect_detection), row.to_json()
 
 
 def test_the_score_prefers_the_papers_counts_and_the_fit_finds_the_best_grid_value() -> None:

@@ -309,14 +309,14 @@ impl<'a> Referee<'a> {
             w.wrong_heading.hold(d_own < pr.on_path_mm && heading_err > pr.wrong_heading_deg, t_s, p, pr.incorrect_s);
         let off = w.off_path.hold(d_own > pr.off_path_mm && sees_line, t_s, p, pr.incorrect_s);
         // Standing on its line: it began to stand still (within 2 mm) on its path, a line under
-        // it, its body centre on its segment (not behind its tail: a robot that fell behind
+        // its line sensors (not only its colour sensor: then it has driven off its line), its body centre on its segment (not behind its tail: a robot that fell behind
         // stands at the end of its line) and the segment's head more than `stand_margin_mm`
         // ahead (a robot waiting at its segment's head stands the line sensors' 8 mm behind it),
         // and has not moved since.
         let still = if w.still.on {
             crate::shapes::dist(w.still.at, p) < STILL_MM
         } else {
-            sees_line && d_own < pr.on_path_mm && s >= ends.tail && ends.head - s > pr.stand_margin_mm
+            reading.any_line() && d_own < pr.on_path_mm && s >= ends.tail && ends.head - s > pr.stand_margin_mm
         };
         let stands = w.still.hold(still, t_s, p, pr.incorrect_s);
         if t_s >= 0.0 && d_own < pr.on_path_mm {

@@ -1,9 +1,11 @@
 //! The twin's closed loop (docs/closed-loop.md) on the paper's four maps under both semantics with
 //! the noise off, with the ideal camera and with the default error model: every run succeeds,
 //! every robot's show reaches its end (no deadlock, no timeout), and the time maps only run or
-//! hold. The one known exception is swap under m2u, where a hold with its head on a curve makes a
-//! robot drive off its line end (docs/closed-loop.md, "The monitor"): asserted as that lost line,
-//! so that this test tells when it is fixed.
+//! hold. The one known exception is swap under m2u, where a hold with its head on a curve leaves
+//! a robot at its line end on the arc turned so that it does not follow its segment when it moves
+//! on (docs/closed-loop.md, "The monitor"; the paper's wrong orientation after a wait, which the
+//! referee sees as a robot standing on its line: an incorrect detection): asserted as that
+//! failure, so that this test tells when it is fixed.
 
 mod common;
 
@@ -21,7 +23,12 @@ fn the_paper_maps_succeed_in_closed_loop_without_noise() {
                 let cl = ClosedLoopOptions { camera, ..Default::default() };
                 let r = simulate_closed_loop(&show, &program, &NoiseConfig::off(), &SimOptions::default(), &cl);
                 if name == "swap" && semantics == Semantics::M2u {
-                    assert_eq!(r.result.outcome.class(), Some(FailureClass::LostLine), "{:?}", r.result.outcome);
+                    assert_eq!(
+                        r.result.outcome.class(),
+                        Some(FailureClass::IncorrectDetection),
+                        "{:?}",
+                        r.result.outcome
+                    );
                     assert!(r.timed_out);
                     continue;
                 }

@@ -1,5 +1,5 @@
 //! Why runs fail: `cargo run --release -p ozomapf-sim --example why -- MAP SEMANTICS SEED [RUN]`
-//! on the `paper` preset (`PRESET` to change), the default noise (`NOISE=file.toml` another); prints every failed run's
+//! on the `paper` preset (`PRESET` to change), the default noise (`NOISE=file.toml` another), the reflex program (`CONSTANT=v` a constant speed); prints every failed run's
 //! outcome and, for the robot named, its speed readings (time, colour read, colour under the
 //! sensor, how far behind the planned position it was) and its distance behind the planned
 //! position every half second.
@@ -22,7 +22,11 @@ fn main() {
     };
     let preset = std::env::var("PRESET").unwrap_or_else(|_| "paper".into());
     let show = compile(&instance, &plan, &Profile::preset(&preset).expect("preset")).expect("show");
-    let program = reflex(&SpeedTable::default(), show.timeline.flash.as_ref().map(|_| Color::Red));
+    let flash = show.timeline.flash.as_ref().map(|_| Color::Red);
+    let program = match std::env::var("CONSTANT") {
+        Ok(v) => ozomapf_program::constant_speed(v.parse().unwrap_or(Profile::default().speed_mm_s()), flash),
+        Err(_) => reflex(&SpeedTable::default(), flash),
+    };
     let noise = std::env::var("NOISE").map_or_else(
         |_| NoiseConfig::default_noise(),
         |p| NoiseConfig::from_toml(&std::fs::read_to_string(&p).expect("read"), &p).expect("noise"),

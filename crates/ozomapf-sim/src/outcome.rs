@@ -146,6 +146,8 @@ impl Default for JudgeParams {
 
 /// A robot that moved less than this since it began to stand stands still (mm).
 const STILL_MM: f64 = 2.0;
+/// A robot that has come this far from where it was first seen has started (mm).
+const STARTED_MM: f64 = 5.0;
 
 /// The failure classes (the paper's Table 4: collision and incorrect detection; and lost line).
 #[derive(Copy, Clone, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -213,6 +215,9 @@ struct Watch {
     wrong_heading: Since,
     off_path: Since,
     still: Since,
+    /// Where it was first seen, and whether it has left there since.
+    start: Option<Point>,
+    started: bool,
     normal: Since,
     /// The robot's current episode (from which it has not recovered yet).
     open: Option<Event>,
@@ -309,14 +314,21 @@ impl<'a> Referee<'a> {
             w.wrong_heading.hold(d_own < pr.on_path_mm && heading_err > pr.wrong_heading_deg, t_s, p, pr.incorrect_s);
         let off = w.off_path.hold(d_own > pr.off_path_mm && sees_line, t_s, p, pr.incorrect_s);
         // Standing on its line: it began to stand still (within 2 mm) on its path, a line under
-        // its line sensors (not only its colour sensor: then it has driven off its line), its body centre on its segment (not behind its tail: a robot that fell behind
+        // its line sensors (not only its colour sensor: then it has driven off its line), after it
+        // has started (a robot that has not left its start has not started), its body centre on its segment (not behind its tail: a robot that fell behind
         // stands at the end of its line) and the segment's head more than `stand_margin_mm`
         // ahead (a robot waiting at its segment's head stands the line sensors' 8 mm behind it),
         // and has not moved since.
+        let start = *w.start.get_or_insert(p);
+        w.started |= crate::shapes::dist(start, p) > STARTED_MM;
         let still = if w.still.on {
             crate::shapes::dist(w.still.at, p) < STILL_MM
         } else {
-            reading.any_line() && d_own < pr.on_path_mm && s >= ends.tail && ends.head - s > pr.stand_margin_mm
+            w.started
+                && reading.any_line()
+                && d_own < pr.on_path_mm
+                && s >= ends.tail
+                && ends.head - s > pr.stand_margin_mm
         };
         let stands = w.still.hold(still, t_s, p, pr.incorrect_s);
         if t_s >= 0.0 && d_own < pr.on_path_mm {

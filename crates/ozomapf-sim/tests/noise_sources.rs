@@ -6,7 +6,7 @@ mod common;
 use common::*;
 use ozomapf_core::Semantics;
 use ozomapf_sim::noise::*;
-use ozomapf_sim::{run_many, FailureClass, NoiseConfig};
+use ozomapf_sim::{run_many, FailureClass, NoiseConfig, Outcome};
 
 const RUNS: u64 = 4;
 
@@ -29,7 +29,19 @@ fn speed_bias_with_a_constant_speed_program_loses_the_line() {
     let noise = NoiseConfig::only(|n| {
         n.speed = SpeedNoise { enabled: true, bias_sd: 0.3, jitter_sd: 0.0, jitter_period_s: 0.25 }
     });
-    assert_all(classes("rotation", Semantics::Standard, &constant_program(), &noise), FailureClass::LostLine);
+    // Slow robots fall behind and lose their line; a fast one runs up to its segment's head, waits
+    // there on one of rotation's turns and does not follow the segment that reappears beside its
+    // sensors: standing on its line (the paper's robot after a wait on a turn), an incorrect
+    // detection.
+    let show = paper_show("rotation", Semantics::Standard);
+    for r in run_many(&show, &constant_program(), &noise, 1, RUNS, 2) {
+        match &r.outcome {
+            Outcome::Failure { class: FailureClass::LostLine, .. } => {}
+            Outcome::Failure { class: FailureClass::IncorrectDetection, detail, .. }
+                if detail.starts_with("stood on its line") => {}
+            o => panic!("run {}: {o:?}", r.run_index),
+        }
+    }
 }
 
 #[test]

@@ -1,33 +1,35 @@
 //! The referee: decides each run's outcome from what can be observed (the robots' poses, their
 //! contacts, what lies under their sensors, where each robot's own line is drawn, and what a
-//! watcher sees a robot do: it turns round, it drives over a bar without reading it), never from
-//! the noise that was drawn.
+//! watcher sees a robot do: it turns round, it drives over a bar without reading it, the speed it
+//! sets from the colour it reads), never from the noise that was drawn.
 //!
 //! - **Success**: when the show has ended and `settle_s` more has passed, every robot's body
 //!   centre is within `goal_tolerance_mm` of its goal tile's centre.
 //! - Otherwise the robots off their goal have failed. The referee watches every robot all run
 //!   long for *episodes*: it faces the wrong way on its own path (heading more than
 //!   `wrong_heading_deg` off the path's direction, within `on_path_mm` of the path), or it has
-//!   left its path (more than `off_path_mm`) with a line under its sensors, for longer than
+//!   left its path (more than `off_path_mm`) with a line under its sensors, or, after it has
+//!   started, it stands still on its line on its segment while the segment's head is more than
+//!   `stand_margin_mm` ahead (it does not follow the line under it), for longer than
 //!   `incorrect_s`; or no line is under its sensors while its own segment is more than
 //!   `lost_margin_mm` away, for longer than `lost_s`; or it is blocked against another robot
 //!   for longer than `collision_block_s`. An episode ends when the robot is back to normal (on
-//!   its path, facing along it, on a line, near its segment) for `recover_s`: a robot that
-//!   recovers is not a failure, and its episode is forgotten. A failed robot's failure is its
-//!   first episode that never ended (else "ended off its goal", at the end), and the run's
-//!   failure is the failed robot whose failure began first, classified as the paper does
-//!   (Table 4):
-//!   - **collision**: the robot was blocked against another, or its failure began while it
-//!     touched another robot or within `contact_window_s` after (a line lost or a detour
-//!     taken after a bump), or it ended off its goal with no episode after touching one;
-//!   - **incorrect detection**: it faces the wrong way on its path (a U-turn code missed or
-//!     doubled, a wrong direction taken, a wrong orientation after a wait) or left its path on a
-//!     line (a wrong direction, someone else's line), or it lost the line within
-//!     `contact_window_s` after driving over a bar without reading it (an intersection missed)
-//!     or after setting its speed from a colour misread at a bar,
-//!     or it lost the line after a wait on a turn left it standing across its line (a wrong
-//!     orientation after a wait, the paper's cause for ordering_m2u) before it found its line
-//!     again;
+//!   its path, facing along it, on a line, near its segment, not standing) for `recover_s`: a
+//!   robot that recovers is not a failure, and its episode is forgotten. A failed robot's
+//!   failure is its first episode that never ended (else "ended off its goal", at the end), and
+//!   the run's failure is the failed robot whose failure began first.
+//! - It also keeps per robot the detections that went wrong (a bar driven over unread, a colour
+//!   read at a bar that its own line does not show there, a wait on a turn that left it across
+//!   its line) and when the robot was back on its segment ([`crate::causes`]). The failure is
+//!   put down to its first cause after which the robot was never back on its segment, however
+//!   much later (counted from the next correct reading for a detection error, from the end of
+//!   a contact for a contact), and classified as the paper does (Table 4):
+//!   - **collision**: the robot was blocked against another, or that cause is a contact (a line
+//!     lost, a detour or a stand after a bump or a push);
+//!   - **incorrect detection**: that cause is a detection error, or, with no such cause, the
+//!     robot faces the wrong way on its path (a U-turn code missed or doubled, a wrong
+//!     direction taken, a wrong orientation after a wait), left its path on a line, or stands
+//!     on its line;
 //!   - **lost line**: neither came first.
 //!
 //! Where a robot is on its own path is tracked continuously (the nearest point of its path near

@@ -2,11 +2,11 @@
 //!
 //! `cargo run --release -p ozomapf-solve --example bench_movingai -- MAP SCEN K1,K2,.. \
 //!  [--time-limit S] [--semantics standard|m2u|both] [--heuristic zero|cg|wdg] [--no-targets] \
-//!  [--no-rectangles] [--no-corridors] [--suboptimality W] [--repeat N]`
+//!  [--no-rectangles] [--no-corridors] [--no-pseudo-corridors] [--suboptimality W] [--repeat N]`
 //!
 //! One row per instance (the first K agents of the scenario): map, k, semantics, solved,
-//! time_s, high-level expanded/generated, low-level expanded, cost, lower bound, rectangle and
-//! corridor splits. With `--repeat N` each instance is solved N times in this process (for
+//! time_s, high-level expanded/generated, low-level expanded, cost, lower bound, the root's lower
+//! bound (its f), rectangle, corridor and pseudo-corridor splits. With `--repeat N` each instance is solved N times in this process (for
 //! profiling the start-up cost with `perf`): the row is the first, cold, solve (as `ozomapf bench`
 //! sees it, in a fresh process) and stderr gets the median of the warm ones. Every plan is
 //! checked with the core validator. The MovingAI readers here are minimal on purpose (the
@@ -65,7 +65,8 @@ fn main() {
 fn run() -> Result<(), String> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let usage = "usage: bench_movingai MAP SCEN K1,K2,.. [--time-limit S] [--semantics standard|m2u|both] \
-                 [--heuristic zero|cg|wdg] [--no-targets] [--no-rectangles] [--no-corridors] [--suboptimality W] [--repeat N]";
+                 [--heuristic zero|cg|wdg] [--no-targets] [--no-rectangles] [--no-corridors] [--no-pseudo-corridors] \
+                 [--suboptimality W] [--repeat N]";
     let mut positional = Vec::new();
     let mut time_limit = 60.0f64;
     let mut semantics = vec![Semantics::Standard];
@@ -88,6 +89,7 @@ fn run() -> Result<(), String> {
             "--no-targets" => config.targets = false,
             "--no-rectangles" => config.rectangles = false,
             "--no-corridors" => config.corridors = false,
+            "--no-pseudo-corridors" => config.pseudo_corridors = false,
             "--suboptimality" => {
                 config.suboptimality =
                     it.next().and_then(|s| s.parse().ok()).ok_or("--suboptimality needs a number >= 1")?;
@@ -110,7 +112,7 @@ fn run() -> Result<(), String> {
         ks.split(',').map(|k| k.trim().parse().map_err(|_| format!("bad K '{k}'"))).collect::<Result<_, _>>()?;
     let map_name = std::path::Path::new(map).file_stem().and_then(|s| s.to_str()).unwrap_or(map);
     println!(
-        "map\tk\tsemantics\tsolved\ttime_s\texpanded\tgenerated\tll_expanded\tcost\tlower_bound\trectangles\tcorridors"
+        "map\tk\tsemantics\tsolved\ttime_s\texpanded\tgenerated\tll_expanded\tcost\tlower_bound\troot_lb\trectangles\tcorridors\tpseudo_corridors"
     );
     for &k in &ks {
         if k > pairs.len() {
@@ -151,14 +153,16 @@ fn run() -> Result<(), String> {
                 SolveOutcome::NoPlan { stats, .. } => ("no", "-".to_string(), stats),
             };
             println!(
-                "{map_name}\t{k}\t{sem}\t{solved}\t{:.6}\t{}\t{}\t{}\t{cost}\t{}\t{}\t{}",
+                "{map_name}\t{k}\t{sem}\t{solved}\t{:.6}\t{}\t{}\t{}\t{cost}\t{}\t{}\t{}\t{}\t{}",
                 stats.time_s,
                 stats.expanded,
                 stats.generated,
                 stats.low_level_expanded,
                 stats.lower_bound,
+                stats.root_lower_bound,
                 stats.rectangle_splits,
-                stats.corridor_splits
+                stats.corridor_splits,
+                stats.pseudo_corridor_splits
             );
         }
     }

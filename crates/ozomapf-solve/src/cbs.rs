@@ -125,6 +125,9 @@ pub struct CbsConfig {
     pub rectangles: bool,
     /// Corridor reasoning (see [`crate::corridor`]): sound in both semantics.
     pub corridors: bool,
+    /// Pseudo-corridor reasoning (see [`crate::pseudo_corridor`]; only with `corridors`): sound
+    /// in both semantics.
+    pub pseudo_corridors: bool,
     /// The suboptimality bound w >= 1: 1 is optimal CBS; above, the high level is a focal search
     /// (`open.rs`; for the sum of costs EECBS, [`crate::eecbs`]) and the plan costs at most w
     /// times the lower bound it reports.
@@ -188,6 +191,7 @@ impl Default for CbsConfig {
             targets: true,
             rectangles: true,
             corridors: true,
+            pseudo_corridors: true,
             suboptimality: 1.0,
             objective: Objective::Soc,
             k_robust: 0,
@@ -247,12 +251,27 @@ impl Cardinality {
 
 /// Which reasoning a split comes from. Among conflicts of one cardinality, CBSH2-RTC splits first
 /// on target, then corridor, then rectangle, then plain conflicts (Li et al. 2021, AIJ).
-#[derive(Copy, Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
 enum SplitKind {
     Plain,
     Rectangle,
     Corridor,
+    /// A corridor split of a head-on meeting outside corridors ([`crate::pseudo_corridor`]):
+    /// ranked as a corridor split, as CBSH2-RTC does.
+    PseudoCorridor,
     Target,
+}
+
+impl SplitKind {
+    /// Higher is split on first (among conflicts of one cardinality).
+    fn rank(self) -> u8 {
+        match self {
+            SplitKind::Plain => 0,
+            SplitKind::Rectangle => 1,
+            SplitKind::Corridor | SplitKind::PseudoCorridor => 2,
+            SplitKind::Target => 3,
+        }
+    }
 }
 
 /// A conflict's best split with its cardinality.
@@ -302,6 +321,11 @@ struct Cbs<'s, 'a> {
     arrival: ArrivalScratch,
     /// Corridor reasoning: earliest arrivals per (path, vertex).
     arrival_cache: FxHashMap<(PathLoc, VertexId), u32>,
+    /// Pseudo-corridor reasoning: earliest arrivals at a vertex avoiding an edge, per (path,
+    /// vertex, edge), with the limit they were searched to.
+    avoid_cache: FxHashMap<(PathLoc, VertexId, (VertexId, VertexId)), (u32, u32)>,
+    /// Pseudo-corridor reasoning (see [`crate::pseudo_corridor`]), with corridor reasoning.
+    pseudo_corridors: bool,
     finder: ConflictFinder,
     table: ConstraintTable,
     cat: AvoidanceTable,
@@ -458,6 +482,7 @@ pub(crate) fn stats_json(s: &SolveStats) -> serde_json::Map<String, serde_json::
     let mut m = search_stats_json(s);
     m.insert("rectangle_splits".into(), s.rectangle_splits.into());
     m.insert("corridor_splits".into(), s.corridor_splits.into());
+    m.insert("pseudo_corridor_splits".into(), s.pseudo_corridor_splits.into());
     m
 }
 
@@ -560,6 +585,11 @@ impl<'s, 'a> Cbs<'s, 'a> {
             low: LowLevel::new(),
             arrival: ArrivalScratch::default(),
             arrival_cache: FxHashMap::default(),
+            avoid_cache: FxHashMap::default(),
+            pseudo_corridors: config.corridors
+                && config.pseudo_corridors
+                && config.k_robust == 0
+                && sh.states.is_grid(),
             finder: ConflictFinder::new(n),
             table: ConstraintTable::default(),
             cat: AvoidanceTable::default(),
@@ -682,6 +712,9 @@ impl<'s, 'a> Cbs<'s, 'a> {
                     continue;
                 };
                 self.tree[id as usize].h = Some(h);
+                if id == 0 {
+                    self.stats.root_lower_bound = g + h;
+                }
                 if g + h > entry.f {
                     // Re-queue with the better bound (lazy heuristic evaluation).
                     self.bytes += conflict_bytes(&conflicts);
@@ -692,12 +725,13 @@ impl<'s, 'a> Cbs<'s, 'a> {
             }
             // The earliest of the conflicts of the highest (cardinality, kind).
             let pick = (0..classified.len())
-                .max_by_key(|&i| (classified[i].class.rank(), classified[i].kind, std::cmp::Reverse(i)))
+                .max_by_key(|&i| (classified[i].class.rank(), classified[i].kind.rank(), std::cmp::Reverse(i)))
                 .unwrap_or(0);
             let chosen = classified[pick];
             match chosen.kind {
                 SplitKind::Rectangle => self.stats.rectangle_splits += 1,
                 SplitKind::Corridor => self.stats.corridor_splits += 1,
+                SplitKind::PseudoCorridor => self.stats.pseudo_corridor_splits += 1,
                 SplitKind::Plain | SplitKind::Target => {}
             }
             self.stats.expanded += 1;
@@ -831,6 +865,7 @@ impl<'s, 'a> Cbs<'s, 'a> {
             targets: self.targets,
             rectangles: self.rectangles,
             corridors: self.corridors,
+            pseudo_corridors: self.pseudo_corridors,
             ..CbsConfig::default()
         };
         let mut sub = Cbs::new(self.sh, vec![self.agents[a], self.agents[b]], base, &config, Some(PAIR_NODE_LIMIT));

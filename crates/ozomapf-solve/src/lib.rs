@@ -47,6 +47,7 @@ pub mod m2u_split;
 pub mod mdd;
 mod open;
 pub mod outcome;
+pub mod pseudo_corridor;
 pub mod rectangle;
 pub mod rotation;
 pub mod sat;

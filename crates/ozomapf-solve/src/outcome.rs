@@ -30,6 +30,10 @@ pub struct SolveStats {
     pub rectangle_splits: u64,
     /// High-level splits on corridor conflicts (see [`crate::corridor`]).
     pub corridor_splits: u64,
+    /// High-level splits on head-on meetings outside corridors (see [`crate::pseudo_corridor`]).
+    pub pseudo_corridor_splits: u64,
+    /// CBS: the root node's f (its cost plus the heuristic), the search's first lower bound.
+    pub root_lower_bound: u64,
 }
 
 /// Why no plan was found.

@@ -8,7 +8,7 @@
 use super::{Cardinality, Cbs, Classified, Path, PathLoc, SplitKind};
 use crate::conflicts::{Conflict, ConflictKind};
 use crate::constraints::Constraint;
-use crate::{corridor, rectangle};
+use crate::{corridor, pseudo_corridor, rectangle};
 use ozomapf_core::VertexId;
 
 /// The cardinality of a split from whether each child raises its agent's cost.
@@ -34,6 +34,59 @@ impl Cbs<'_, '_> {
         self.arrival_cache.insert((locs[agent], e), t);
         self.bytes += 32;
         t
+    }
+
+    /// A lower bound on when local `agent` (path at `locs[agent]`) can first be at `e` without
+    /// using the edge `avoid` (either way), at most `limit` (see
+    /// [`corridor::earliest_arrival_avoiding`]), cached per path, vertex and edge with the limit
+    /// it was searched to.
+    fn earliest_avoiding(
+        &mut self,
+        locs: &[PathLoc],
+        agent: usize,
+        e: VertexId,
+        avoid: (VertexId, VertexId),
+        limit: u32,
+    ) -> u32 {
+        let key = (locs[agent], e, avoid);
+        if let Some(&(t, searched)) = self.avoid_cache.get(&key) {
+            if t < searched || searched >= limit {
+                return t.min(limit);
+            }
+        }
+        self.load_constraints(locs[agent].0, agent);
+        let sh = self.sh;
+        let start = sh.starts[self.agents[agent]];
+        let t = corridor::earliest_arrival_avoiding(
+            sh.graph(),
+            &self.table,
+            start,
+            e,
+            Some(avoid),
+            limit,
+            &mut self.arrival,
+        );
+        self.avoid_cache.insert(key, (t, limit));
+        self.bytes += 40;
+        t
+    }
+
+    /// The pseudo-corridor split of the plain conflict `c` (see [`pseudo_corridor`]) with its
+    /// cardinality, if one applies.
+    fn pseudo_corridor_split(&mut self, locs: &[PathLoc], paths: &[Path], c: &Conflict) -> Option<Classified> {
+        let (ma, mb) = (self.mdd(locs[c.a]), self.mdd(locs[c.b]));
+        let agents = [c.a, c.b];
+        let earliest = |i: usize, e: VertexId, avoid: Option<(VertexId, VertexId)>, limit: u32| match avoid {
+            None => self.earliest_at(locs, agents[i], e, limit),
+            Some(edge) => self.earliest_avoiding(locs, agents[i], e, edge, limit),
+        };
+        let split = pseudo_corridor::find(c, &paths[c.a], &paths[c.b], &ma, &mb, earliest)?;
+        let [(a, Constraint::Range { v: va, t1: ra, .. }), (b, Constraint::Range { v: vb, t1: rb, .. })] = split else {
+            unreachable!("pseudo-corridor splits are range constraints")
+        };
+        let g = self.sh.graph();
+        let class = class_of([corridor::range_raises(g, &ma, va, ra), corridor::range_raises(g, &mb, vb, rb)]);
+        Some(Classified { class, kind: SplitKind::PseudoCorridor, split: [(a, split[0].1), (b, split[1].1)] })
     }
 
     /// The target-corridor split of `c` (see [`corridor::find_target`]) with its cardinality, if
@@ -88,6 +141,12 @@ impl Cbs<'_, '_> {
                 let cclass = class_of([corridor::range_raises(g, &ma, va, ra), corridor::range_raises(g, &mb, vb, rb)]);
                 if cclass.rank() >= class.rank() {
                     return Some(Classified { class: cclass, kind: SplitKind::Corridor, split });
+                }
+            } else if self.pseudo_corridors {
+                if let Some(p) = self.pseudo_corridor_split(locs, paths, c) {
+                    if p.class.rank() >= class.rank() {
+                        return Some(p);
+                    }
                 }
             }
         }

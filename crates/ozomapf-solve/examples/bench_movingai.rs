@@ -2,7 +2,7 @@
 //!
 //! `cargo run --release -p ozomapf-solve --example bench_movingai -- MAP SCEN K1,K2,.. \
 //!  [--time-limit S] [--semantics standard|m2u|both] [--heuristic zero|cg|wdg] [--no-targets] \
-//!  [--no-rectangles] [--no-corridors] [--no-pseudo-corridors] [--suboptimality W] [--repeat N]`
+//!  [--no-rectangles] [--no-corridors] [--no-pseudo-corridors] [--no-shared-targets] [--suboptimality W] [--repeat N]`
 //!
 //! One row per instance (the first K agents of the scenario): map, k, semantics, solved,
 //! time_s, high-level expanded/generated, low-level expanded, cost, lower bound, the root's lower
@@ -66,7 +66,7 @@ fn run() -> Result<(), String> {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let usage = "usage: bench_movingai MAP SCEN K1,K2,.. [--time-limit S] [--semantics standard|m2u|both] \
                  [--heuristic zero|cg|wdg] [--no-targets] [--no-rectangles] [--no-corridors] [--no-pseudo-corridors] \
-                 [--suboptimality W] [--repeat N]";
+                 [--no-shared-targets] [--suboptimality W] [--repeat N]";
     let mut positional = Vec::new();
     let mut time_limit = 60.0f64;
     let mut semantics = vec![Semantics::Standard];
@@ -90,6 +90,7 @@ fn run() -> Result<(), String> {
             "--no-rectangles" => config.rectangles = false,
             "--no-corridors" => config.corridors = false,
             "--no-pseudo-corridors" => config.pseudo_corridors = false,
+            "--no-shared-targets" => config.shared_targets = false,
             "--suboptimality" => {
                 config.suboptimality =
                     it.next().and_then(|s| s.parse().ok()).ok_or("--suboptimality needs a number >= 1")?;

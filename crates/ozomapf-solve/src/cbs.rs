@@ -128,6 +128,10 @@ pub struct CbsConfig {
     /// Pseudo-corridor reasoning (see [`crate::pseudo_corridor`]; only with `corridors`): sound
     /// in both semantics.
     pub pseudo_corridors: bool,
+    /// With target reasoning: the child of a target split that keeps the other agent off the
+    /// finished agent's goal keeps every agent off it (replanning all that pass there later), as
+    /// CBSH2-RTC's length constraint does. Sound in both semantics.
+    pub shared_targets: bool,
     /// The suboptimality bound w >= 1: 1 is optimal CBS; above, the high level is a focal search
     /// (`open.rs`; for the sum of costs EECBS, [`crate::eecbs`]) and the plan costs at most w
     /// times the lower bound it reports.
@@ -192,6 +196,7 @@ impl Default for CbsConfig {
             rectangles: true,
             corridors: true,
             pseudo_corridors: true,
+            shared_targets: true,
             suboptimality: 1.0,
             objective: Objective::Soc,
             k_robust: 0,
@@ -326,6 +331,8 @@ struct Cbs<'s, 'a> {
     avoid_cache: FxHashMap<(PathLoc, VertexId, (VertexId, VertexId)), (u32, u32)>,
     /// Pseudo-corridor reasoning (see [`crate::pseudo_corridor`]), with corridor reasoning.
     pseudo_corridors: bool,
+    /// Target splits keep every other agent off the goal ([`Cbs::target_owner`]).
+    shared_targets: bool,
     finder: ConflictFinder,
     table: ConstraintTable,
     cat: AvoidanceTable,
@@ -542,6 +549,23 @@ pub(crate) fn make_plan<P: AsRef<[StateId]>>(
     plan
 }
 
+/// A child of a split before it enters the tree: the constraint (on `key`, an agent or
+/// [`ct::all_but`] one) and the paths it replans.
+struct Child {
+    key: usize,
+    constraint: Constraint,
+    planned: Vec<Replanned>,
+    g: u64,
+    conflicts: Vec<Conflict>,
+    /// One path replanned, at its old cost (a bypass candidate).
+    same_cost: bool,
+}
+
+/// True when `path` is at `v` at some time >= `t` (resting at its end after it).
+fn visits_from(path: &[VertexId], v: VertexId, t: u32) -> bool {
+    path.last() == Some(&v) || path.iter().skip(t as usize).any(|&u| u == v)
+}
+
 /// The heap memory of a conflict list, bytes.
 fn conflict_bytes(c: &Vec<Conflict>) -> u64 {
     (std::mem::size_of::<Conflict>() * c.capacity()) as u64
@@ -586,6 +610,7 @@ impl<'s, 'a> Cbs<'s, 'a> {
             arrival: ArrivalScratch::default(),
             arrival_cache: FxHashMap::default(),
             avoid_cache: FxHashMap::default(),
+            shared_targets: config.shared_targets,
             pseudo_corridors: config.corridors
                 && config.pseudo_corridors
                 && config.k_robust == 0
@@ -735,31 +760,53 @@ impl<'s, 'a> Cbs<'s, 'a> {
                 SplitKind::Plain | SplitKind::Target => {}
             }
             self.stats.expanded += 1;
-            let mut children = Vec::with_capacity(2);
-            for (agent, constraint) in chosen.split {
+            let mut children: Vec<Child> = Vec::with_capacity(2);
+            'children: for (agent, constraint) in chosen.split {
                 last_agent = self.agents[agent];
-                self.load_constraints(id, agent);
-                self.table.add(constraint);
-                self.cat.hold(&paths, agent);
-                let (path, states) = match self.plan_agent(agent) {
-                    Search::Found(p) => self.project(p),
-                    Search::NoPath => continue,
-                    Search::Timeout => return Ended::TimeLimit,
+                // Target split: the child keeping `agent` off the other's goal from t on keeps
+                // every agent but the other off it (see [`Cbs::target_owner`]).
+                let owner = self.target_owner(&chosen, agent);
+                let key = owner.map_or(agent, ct::all_but);
+                let replan: Vec<usize> = match (owner, constraint) {
+                    (Some(m), Constraint::VertexFrom { v, t }) => {
+                        (0..paths.len()).filter(|&i| i != m && (i == agent || visits_from(&paths[i], v, t))).collect()
+                    }
+                    _ => vec![agent],
                 };
-                let same_cost = path.len() == paths[agent].len();
                 let mut child_paths = paths.clone();
-                child_paths[agent] = path.clone();
+                let mut child_conflicts: Option<Vec<Conflict>> = None;
+                let mut planned = Vec::with_capacity(replan.len());
+                for &r in &replan {
+                    self.load_constraints(id, r);
+                    self.table.add(constraint);
+                    self.cat.hold(&child_paths, r);
+                    let (path, states) = match self.plan_agent(r) {
+                        Search::Found(p) => self.project(p),
+                        Search::NoPath => continue 'children,
+                        Search::Timeout => return Ended::TimeLimit,
+                    };
+                    child_paths[r] = path.clone();
+                    let before = child_conflicts.take();
+                    child_conflicts =
+                        Some(self.child_conflicts(before.as_deref().unwrap_or(&conflicts), &child_paths, r));
+                    planned.push(Replanned { agent: r, path, states, mdd: None });
+                }
+                if planned.len() > 1 {
+                    self.stats.shared_target_children += 1;
+                }
+                let same_cost = planned.len() == 1 && planned[0].path.len() == paths[planned[0].agent].len();
                 let child_g = self.objective.of(&child_paths);
-                let child_conflicts = self.child_conflicts(&conflicts, &child_paths, agent);
-                children.push((agent, constraint, path, child_g, child_conflicts, same_cost, states));
+                let conflicts_of_child = child_conflicts.unwrap_or_else(|| conflicts.clone());
+                children.push(Child { key, constraint, planned, g: child_g, conflicts: conflicts_of_child, same_cost });
             }
             // Bypass (Boyarski et al. 2015): a child as cheap as the node with fewer conflicts
             // gives the node its path instead of splitting. The path satisfies the node's
             // constraints (and one more), so the node's g, h and MDDs stay valid.
             // (The replanned agent's own cost must be unchanged, not only the objective: a node's
             // paths are each a shortest one under its constraints.)
-            if let Some(pos) = children.iter().position(|c| c.5 && c.4.len() < conflicts.len()) {
-                let (agent, _, path, _, child_conflicts, _, states) = children.swap_remove(pos);
+            if let Some(pos) = children.iter().position(|c| c.same_cost && c.conflicts.len() < conflicts.len()) {
+                let Child { mut planned, conflicts: child_conflicts, .. } = children.swap_remove(pos);
+                let Replanned { agent, path, states, .. } = planned.swap_remove(0);
                 let (n, slot) = locs[agent];
                 let mdd = self.tree[n as usize].paths[slot].mdd.clone();
                 let node = &mut self.tree[id as usize];
@@ -776,20 +823,23 @@ impl<'s, 'a> Cbs<'s, 'a> {
                 self.open.push(OpenEntry { f: entry.f, conflicts: n_conflicts, id });
                 continue;
             }
-            for (agent, constraint, path, child_g, child_conflicts, _, states) in children {
+            for Child { key, constraint, planned, g: child_g, conflicts: child_conflicts, .. } in children {
                 let n_conflicts = child_conflicts.len();
                 let child = self.tree.len() as u32;
-                let states_len = states.as_ref().map_or(0, |s| 4 * s.len() + 16);
-                self.bytes += (std::mem::size_of::<CtNode>()
-                    + std::mem::size_of::<Replanned>()
-                    + 4 * path.len()
-                    + 40
-                    + states_len) as u64
-                    + conflict_bytes(&child_conflicts);
+                let path_bytes: usize = planned
+                    .iter()
+                    .map(|r| {
+                        std::mem::size_of::<Replanned>()
+                            + 4 * r.path.len()
+                            + 40
+                            + r.states.as_ref().map_or(0, |s| 4 * s.len() + 16)
+                    })
+                    .sum();
+                self.bytes += (std::mem::size_of::<CtNode>() + path_bytes) as u64 + conflict_bytes(&child_conflicts);
                 self.tree.push(CtNode {
                     parent: id,
-                    constraint: Some((agent, constraint)),
-                    paths: vec![Replanned { agent, path, states, mdd: None }],
+                    constraint: Some((key, constraint)),
+                    paths: planned,
                     g: child_g,
                     h: None,
                     conflicts: child_conflicts,
@@ -801,6 +851,23 @@ impl<'s, 'a> Cbs<'s, 'a> {
             }
         }
         Ended::Exhausted { agent: last_agent }
+    }
+
+    /// For the child (`agent`, its constraint) of a target split, with shared targets: the agent
+    /// that finished at the goal (the other child's `FinishAfter`). That child's constraint
+    /// (*not at the goal from t on*) then holds for every agent but it: in a valid plan where it
+    /// rests at its goal from t on, nobody else is there from t on (a vertex conflict in both
+    /// semantics), so the split stays sound (CBSH2-RTC's length constraint does the same).
+    fn target_owner(&self, chosen: &Classified, agent: usize) -> Option<usize> {
+        if !self.shared_targets || chosen.kind != SplitKind::Target {
+            return None;
+        }
+        let [(a, ca), (b, cb)] = chosen.split;
+        match (ca, cb) {
+            (Constraint::FinishAfter { .. }, Constraint::VertexFrom { .. }) if agent == b => Some(a),
+            (Constraint::VertexFrom { .. }, Constraint::FinishAfter { .. }) if agent == a => Some(b),
+            _ => None,
+        }
     }
 
     /// CG: minimum vertex cover of the cardinal-conflict graph.
@@ -866,6 +933,7 @@ impl<'s, 'a> Cbs<'s, 'a> {
             rectangles: self.rectangles,
             corridors: self.corridors,
             pseudo_corridors: self.pseudo_corridors,
+            shared_targets: self.shared_targets,
             ..CbsConfig::default()
         };
         let mut sub = Cbs::new(self.sh, vec![self.agents[a], self.agents[b]], base, &config, Some(PAIR_NODE_LIMIT));

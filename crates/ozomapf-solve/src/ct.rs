@@ -40,6 +40,19 @@ macro_rules! tree_node {
 }
 pub(crate) use tree_node;
 
+/// The constraint key of a constraint on every agent but `agent` (a node's constraint is on an
+/// agent index, or on all agents but one when its key is `all_but(agent)`; agent indices stay far
+/// below).
+pub(crate) const fn all_but(agent: usize) -> usize {
+    usize::MAX - agent
+}
+
+/// Whether the constraint key `key` (an agent, or [`all_but`] one) covers `agent`.
+#[inline]
+fn covers(key: usize, agent: usize) -> bool {
+    key == agent || (key > usize::MAX / 2 && usize::MAX - key != agent)
+}
+
 /// The constraints on `agent` from node `id` up to the root (nothing at `ROOT`).
 pub(crate) fn constraints_on<N: TreeNode>(
     tree: &[N],
@@ -51,7 +64,7 @@ pub(crate) fn constraints_on<N: TreeNode>(
             let node = &tree[id as usize];
             id = node.parent();
             if let Some((a, c)) = node.constraint() {
-                if a == agent {
+                if covers(a, agent) {
                     return Some(c);
                 }
             }
@@ -110,5 +123,11 @@ mod tests {
         assert_eq!(constraints_on(&tree, 2, 1).collect::<Vec<_>>(), vec![c(10)]);
         assert_eq!(constraints_on(&tree, 3, 2).count(), 0);
         assert_eq!(constraints_on(&tree, ROOT, 0).count(), 0);
+        // A constraint on everyone but agent 1 (node 4): agents 0 and 2 get it, 1 does not.
+        let mut tree = tree;
+        tree.push(N { parent: 3, constraint: Some((all_but(1), c(40))), paths: vec![R { agent: 0 }] });
+        assert_eq!(constraints_on(&tree, 4, 0).collect::<Vec<_>>(), vec![c(40), c(20)]);
+        assert_eq!(constraints_on(&tree, 4, 1).collect::<Vec<_>>(), vec![c(30), c(10)]);
+        assert_eq!(constraints_on(&tree, 4, 2).collect::<Vec<_>>(), vec![c(40)]);
     }
 }

@@ -32,6 +32,9 @@ pub struct SolveStats {
     pub corridor_splits: u64,
     /// High-level splits on head-on meetings outside corridors (see [`crate::pseudo_corridor`]).
     pub pseudo_corridor_splits: u64,
+    /// Children of target splits that replanned more than one agent (every agent passing the
+    /// finished agent's goal later, [`crate::CbsConfig::shared_targets`]).
+    pub shared_target_children: u64,
     /// CBS: the root node's f (its cost plus the heuristic), the search's first lower bound.
     pub root_lower_bound: u64,
 }

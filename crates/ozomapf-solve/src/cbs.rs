@@ -43,10 +43,11 @@
 //! (rectangle reasoning: shortest paths Manhattan-optimal) must check
 //! `Shared::states.is_grid()`.
 
+use crate::arrival::AstarScratch;
 use crate::avoidance::AvoidanceTable;
 use crate::conflicts::{Conflict, ConflictFinder};
 use crate::constraints::{Constraint, ConstraintTable};
-use crate::corridor::{ArrivalScratch, CorridorCache};
+use crate::corridor::CorridorCache;
 use crate::ct::{self, PathLoc, ROOT};
 use crate::graph::Graph;
 use crate::hashing::FxHashMap;
@@ -323,12 +324,12 @@ struct Cbs<'s, 'a> {
     heur_bytes: u64,
     byte_limit: Option<u64>,
     low: LowLevel,
-    arrival: ArrivalScratch,
+    arrival: AstarScratch,
     /// Corridor reasoning: earliest arrivals per (path, vertex).
     arrival_cache: FxHashMap<(PathLoc, VertexId), u32>,
-    /// Pseudo-corridor reasoning: earliest arrivals at a vertex avoiding an edge, per (path,
-    /// vertex, edge), with the limit they were searched to.
-    avoid_cache: FxHashMap<(PathLoc, VertexId, (VertexId, VertexId)), (u32, u32)>,
+    /// Pseudo-corridor reasoning: distances to a vertex avoiding an edge, per (start, vertex,
+    /// edge), with the limit they were searched to.
+    avoid_cache: FxHashMap<(VertexId, VertexId, Option<(VertexId, VertexId)>), (u32, u32)>,
     /// Pseudo-corridor reasoning (see [`crate::pseudo_corridor`]), with corridor reasoning.
     pseudo_corridors: bool,
     /// Target splits keep every other agent off the goal ([`Cbs::target_owner`]).
@@ -607,7 +608,7 @@ impl<'s, 'a> Cbs<'s, 'a> {
             byte_limit: config.memory_limit_mib.map(|m| m << 20),
             node_limit,
             low: LowLevel::new(),
-            arrival: ArrivalScratch::default(),
+            arrival: AstarScratch::default(),
             arrival_cache: FxHashMap::default(),
             avoid_cache: FxHashMap::default(),
             shared_targets: config.shared_targets,

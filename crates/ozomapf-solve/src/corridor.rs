@@ -349,22 +349,6 @@ pub fn earliest_arrival(
     limit: u32,
     s: &mut ArrivalScratch,
 ) -> u32 {
-    earliest_arrival_avoiding(graph, constraints, start, target, None, limit, s)
-}
-
-/// [`earliest_arrival`] with the edge `avoid` (either direction) removed from the graph when
-/// given; `limit` when the target is not reached by then (a lower bound on the true time, which
-/// may then be later or never).
-pub fn earliest_arrival_avoiding(
-    graph: &Graph,
-    constraints: &ConstraintTable,
-    start: VertexId,
-    target: VertexId,
-    avoid: Option<(VertexId, VertexId)>,
-    limit: u32,
-    s: &mut ArrivalScratch,
-) -> u32 {
-    let removed = |u: VertexId, w: VertexId| avoid.is_some_and(|(x, y)| (u, w) == (x, y) || (u, w) == (y, x));
     if start == target {
         return 0;
     }
@@ -386,7 +370,7 @@ pub fn earliest_arrival_avoiding(
             let nb = graph.neighbours(u);
             for k in 0..=nb.len() {
                 let w = if k == nb.len() { u } else { nb[k] };
-                if s.mark[w as usize] == s.stamp || constraints.move_forbidden(u, w, t) || removed(u, w) {
+                if s.mark[w as usize] == s.stamp || constraints.move_forbidden(u, w, t) {
                     continue;
                 }
                 if w == target {

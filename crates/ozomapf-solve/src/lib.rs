@@ -27,6 +27,7 @@
 //! bounded-suboptimal solver), [`rotation`] (rotation-aware planning with the CBS),
 //! [`brute_force`] (the reference).
 
+pub mod arrival;
 pub mod auto;
 pub mod avoidance;
 pub mod brute_force;

@@ -11,9 +11,11 @@
 //!
 //!   r1 = min(t1'(e1) - 1, t2(e2) + 1),   r2 = min(t2'(e2) - 1, t1(e1) + 1),
 //!
-//! ti(e) a lower bound on when agent i can first be at e under its constraints and ti'(e) one on
-//! when it can with the edge {e1, e2} removed (both space-time searches,
-//! [`crate::corridor::earliest_arrival_avoiding`]). Only when r1 >= lb1 and r2 >= lb2, so that both
+//! ti(e) a lower bound on when agent i can first be at e under its constraints (a space-time
+//! search, [`crate::arrival::earliest_arrival`]) and ti'(e) one on when it can with the edge
+//! {e1, e2} removed (CBSH2-RTC searches under the constraints; ozomapf takes the distance on the
+//! graph without the edge, which is cheaper and never larger: the split stays sound, with ranges
+//! at most as long). Only when r1 >= lb1 and r2 >= lb2, so that both
 //! children forbid the current paths.
 //!
 //! **Soundness** (both semantics: only vertex sharing and swaps are used). Take a plan that

@@ -7,8 +7,8 @@
 
 use super::{Cardinality, Cbs, Classified, Path, PathLoc, SplitKind};
 use crate::conflicts::{Conflict, ConflictKind};
-use crate::constraints::Constraint;
-use crate::{corridor, pseudo_corridor, rectangle};
+use crate::constraints::{Constraint, ConstraintTable};
+use crate::{arrival, corridor, pseudo_corridor, rectangle};
 use ozomapf_core::VertexId;
 
 /// The cardinality of a split from whether each child raises its agent's cost.
@@ -22,7 +22,7 @@ fn class_of(raises: [bool; 2]) -> Cardinality {
 
 impl Cbs<'_, '_> {
     /// A lower bound on when local `agent`, with its path at `locs[agent]`, can first be at `e`
-    /// (see [`corridor::earliest_arrival`]), cached per path and vertex.
+    /// (see [`arrival::earliest_arrival`]), cached per path and vertex.
     fn earliest_at(&mut self, locs: &[PathLoc], agent: usize, e: VertexId, limit: u32) -> u32 {
         if let Some(&t) = self.arrival_cache.get(&(locs[agent], e)) {
             return t;
@@ -30,42 +30,30 @@ impl Cbs<'_, '_> {
         self.load_constraints(locs[agent].0, agent);
         let sh = self.sh;
         let start = sh.starts[self.agents[agent]];
-        let t = corridor::earliest_arrival(sh.graph(), &self.table, start, e, limit, &mut self.arrival);
+        let width = sh.instance.grid.width();
+        let t = arrival::earliest_arrival(sh.graph(), width, &self.table, start, e, None, limit, &mut self.arrival);
         self.arrival_cache.insert((locs[agent], e), t);
         self.bytes += 32;
         t
     }
 
-    /// A lower bound on when local `agent` (path at `locs[agent]`) can first be at `e` without
-    /// using the edge `avoid` (either way), at most `limit` (see
-    /// [`corridor::earliest_arrival_avoiding`]), cached per path, vertex and edge with the limit
-    /// it was searched to.
-    fn earliest_avoiding(
-        &mut self,
-        locs: &[PathLoc],
-        agent: usize,
-        e: VertexId,
-        avoid: (VertexId, VertexId),
-        limit: u32,
-    ) -> u32 {
-        let key = (locs[agent], e, avoid);
+    /// A lower bound on when local `agent` can first be at `e` without using the edge `avoid`
+    /// (either way), at most `limit`: its distance from its start on the graph without the edge,
+    /// constraints aside (a spatial A*, [`arrival::earliest_arrival`] without constraints; the
+    /// search under the constraints costs too much on large maps, where the edge is often far
+    /// round). Cached per start, vertex and edge with the limit it was searched to.
+    fn earliest_avoiding(&mut self, agent: usize, e: VertexId, avoid: Option<(VertexId, VertexId)>, limit: u32) -> u32 {
+        let sh = self.sh;
+        let start = sh.starts[self.agents[agent]];
+        let key = (start, e, avoid);
         if let Some(&(t, searched)) = self.avoid_cache.get(&key) {
             if t < searched || searched >= limit {
                 return t.min(limit);
             }
         }
-        self.load_constraints(locs[agent].0, agent);
-        let sh = self.sh;
-        let start = sh.starts[self.agents[agent]];
-        let t = corridor::earliest_arrival_avoiding(
-            sh.graph(),
-            &self.table,
-            start,
-            e,
-            Some(avoid),
-            limit,
-            &mut self.arrival,
-        );
+        let width = sh.instance.grid.width();
+        let free = ConstraintTable::new(sh.goals[self.agents[agent]]);
+        let t = arrival::earliest_arrival(sh.graph(), width, &free, start, e, avoid, limit, &mut self.arrival);
         self.avoid_cache.insert(key, (t, limit));
         self.bytes += 40;
         t
@@ -76,9 +64,8 @@ impl Cbs<'_, '_> {
     fn pseudo_corridor_split(&mut self, locs: &[PathLoc], paths: &[Path], c: &Conflict) -> Option<Classified> {
         let (ma, mb) = (self.mdd(locs[c.a]), self.mdd(locs[c.b]));
         let agents = [c.a, c.b];
-        let earliest = |i: usize, e: VertexId, avoid: Option<(VertexId, VertexId)>, limit: u32| match avoid {
-            None => self.earliest_at(locs, agents[i], e, limit),
-            Some(edge) => self.earliest_avoiding(locs, agents[i], e, edge, limit),
+        let earliest = |i: usize, e: VertexId, avoid: Option<(VertexId, VertexId)>, limit: u32| {
+            self.earliest_avoiding(agents[i], e, avoid, limit)
         };
         let split = pseudo_corridor::find(c, &paths[c.a], &paths[c.b], &ma, &mb, earliest)?;
         let [(a, Constraint::Range { v: va, t1: ra, .. }), (b, Constraint::Range { v: vb, t1: rb, .. })] = split else {

@@ -1,10 +1,12 @@
-//! The earliest time an agent can be at a vertex under its constraints, by a space-time A*
-//! guided by the Manhattan distance (a consistent lower bound on grid graphs: walls and blocked
-//! tiles only remove edges), optionally with one edge removed. Corridor, target-corridor and
-//! pseudo-corridor reasoning ask for these times (`corridor.rs`, `pseudo_corridor.rs`); a
-//! breadth-first search over space-time ([`crate::corridor::earliest_arrival`]) gives the same
-//! times but visits every state reachable by then, which on large open maps costs far more than
-//! the search that follows the Manhattan distance.
+//! The earliest time an agent can be at a vertex under constraints, by a space-time A* guided by
+//! the Manhattan distance (a consistent lower bound on grid graphs: walls and blocked tiles only
+//! remove edges), optionally with one edge removed. Pseudo-corridor reasoning
+//! (`pseudo_corridor.rs`) asks it for distances on the graph without an edge (no constraints:
+//! then it is a spatial A*, each vertex taken once); a breadth-first search over space-time
+//! ([`crate::corridor::earliest_arrival`], what corridor reasoning uses) gives the same times but
+//! visits every state reachable by then, far more on large open maps. (Under many constraints
+//! the A* costs more than that search: on lak303d, 30 agents, the pseudo-corridor bounds under
+//! the constraints took 9 s of a 10 s solve.)
 //!
 //! States are (vertex, time). Waiting is expanded only while some constraint is still ahead
 //! (time below the constraint table's largest time): after it the constraints are the same at

@@ -47,7 +47,7 @@ use crate::arrival::AstarScratch;
 use crate::avoidance::AvoidanceTable;
 use crate::conflicts::{Conflict, ConflictFinder};
 use crate::constraints::{Constraint, ConstraintTable};
-use crate::corridor::CorridorCache;
+use crate::corridor::{ArrivalScratch, CorridorCache};
 use crate::ct::{self, PathLoc, ROOT};
 use crate::graph::Graph;
 use crate::hashing::FxHashMap;
@@ -324,7 +324,9 @@ struct Cbs<'s, 'a> {
     heur_bytes: u64,
     byte_limit: Option<u64>,
     low: LowLevel,
-    arrival: AstarScratch,
+    arrival: ArrivalScratch,
+    /// Pseudo-corridor reasoning: the distance searches' scratch.
+    astar: AstarScratch,
     /// Corridor reasoning: earliest arrivals per (path, vertex).
     arrival_cache: FxHashMap<(PathLoc, VertexId), u32>,
     /// Pseudo-corridor reasoning: distances to a vertex avoiding an edge, per (start, vertex,
@@ -608,7 +610,8 @@ impl<'s, 'a> Cbs<'s, 'a> {
             byte_limit: config.memory_limit_mib.map(|m| m << 20),
             node_limit,
             low: LowLevel::new(),
-            arrival: AstarScratch::default(),
+            arrival: ArrivalScratch::default(),
+            astar: AstarScratch::default(),
             arrival_cache: FxHashMap::default(),
             avoid_cache: FxHashMap::default(),
             shared_targets: config.shared_targets,

@@ -22,7 +22,7 @@ fn class_of(raises: [bool; 2]) -> Cardinality {
 
 impl Cbs<'_, '_> {
     /// A lower bound on when local `agent`, with its path at `locs[agent]`, can first be at `e`
-    /// (see [`arrival::earliest_arrival`]), cached per path and vertex.
+    /// (see [`corridor::earliest_arrival`]), cached per path and vertex.
     fn earliest_at(&mut self, locs: &[PathLoc], agent: usize, e: VertexId, limit: u32) -> u32 {
         if let Some(&t) = self.arrival_cache.get(&(locs[agent], e)) {
             return t;
@@ -30,8 +30,7 @@ impl Cbs<'_, '_> {
         self.load_constraints(locs[agent].0, agent);
         let sh = self.sh;
         let start = sh.starts[self.agents[agent]];
-        let width = sh.instance.grid.width();
-        let t = arrival::earliest_arrival(sh.graph(), width, &self.table, start, e, None, limit, &mut self.arrival);
+        let t = corridor::earliest_arrival(sh.graph(), &self.table, start, e, limit, &mut self.arrival);
         self.arrival_cache.insert((locs[agent], e), t);
         self.bytes += 32;
         t
@@ -53,7 +52,7 @@ impl Cbs<'_, '_> {
         }
         let width = sh.instance.grid.width();
         let free = ConstraintTable::new(sh.goals[self.agents[agent]]);
-        let t = arrival::earliest_arrival(sh.graph(), width, &free, start, e, avoid, limit, &mut self.arrival);
+        let t = arrival::earliest_arrival(sh.graph(), width, &free, start, e, avoid, limit, &mut self.astar);
         self.avoid_cache.insert(key, (t, limit));
         self.bytes += 40;
         t

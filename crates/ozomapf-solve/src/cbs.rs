@@ -67,6 +67,9 @@ mod symmetry;
 
 type Path = Rc<[VertexId]>;
 
+/// (start, vertex, the edge removed if any): a key of the pseudo-corridor distances.
+type AvoidKey = (VertexId, VertexId, Option<(VertexId, VertexId)>);
+
 /// Search-node budget of one minimum-vertex-cover computation.
 const MVC_BUDGET: u64 = 10_000;
 /// Constraint-tree nodes one two-agent sub-search of the WDG heuristic may expand.
@@ -331,7 +334,7 @@ struct Cbs<'s, 'a> {
     arrival_cache: FxHashMap<(PathLoc, VertexId), u32>,
     /// Pseudo-corridor reasoning: distances to a vertex avoiding an edge, per (start, vertex,
     /// edge), with the limit they were searched to.
-    avoid_cache: FxHashMap<(VertexId, VertexId, Option<(VertexId, VertexId)>), (u32, u32)>,
+    avoid_cache: FxHashMap<AvoidKey, (u32, u32)>,
     /// Pseudo-corridor reasoning (see [`crate::pseudo_corridor`]), with corridor reasoning.
     pseudo_corridors: bool,
     /// Target splits keep every other agent off the goal ([`Cbs::target_owner`]).

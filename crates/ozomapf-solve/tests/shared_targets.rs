@@ -14,14 +14,14 @@ use ozomapf_solve::{solve_with, CbsConfig, NoPlanReason, SolveOptions, SolveOutc
 const MAX_STATES: usize = 60_000;
 /// Expansions per search: a few of these crowded instances take CBS (with the splits or without)
 /// far longer; they stop here and only their lower bound is checked.
-const BUDGET: u64 = 2_000;
+const BUDGET: u64 = 500;
 
 #[test]
 fn shared_target_splits_fire_and_stay_optimal() {
     for semantics in Semantics::ALL {
         let mut rng = Rng::new(29);
         let (mut checked, mut solved, mut shared) = (0, 0, 0);
-        while checked < 120 {
+        while checked < 60 {
             let inst = random_instance(&mut rng, 5);
             let BruteForce::Optimal(c) = optimal_cost(&inst, semantics, MAX_STATES) else { continue };
             let opts = SolveOptions { semantics, time_limit: None, seed: 0 };

@@ -43,6 +43,7 @@
 //! (rectangle reasoning: shortest paths Manhattan-optimal) must check
 //! `Shared::states.is_grid()`.
 
+use crate::arrival::AstarScratch;
 use crate::avoidance::AvoidanceTable;
 use crate::conflicts::{Conflict, ConflictFinder};
 use crate::constraints::{Constraint, ConstraintTable};
@@ -65,6 +66,9 @@ use std::time::Instant;
 mod symmetry;
 
 type Path = Rc<[VertexId]>;
+
+/// (start, vertex, the edge removed if any): a key of the pseudo-corridor distances.
+type AvoidKey = (VertexId, VertexId, Option<(VertexId, VertexId)>);
 
 /// Search-node budget of one minimum-vertex-cover computation.
 const MVC_BUDGET: u64 = 10_000;
@@ -125,6 +129,13 @@ pub struct CbsConfig {
     pub rectangles: bool,
     /// Corridor reasoning (see [`crate::corridor`]): sound in both semantics.
     pub corridors: bool,
+    /// Pseudo-corridor reasoning (see [`crate::pseudo_corridor`]; only with `corridors`): sound
+    /// in both semantics.
+    pub pseudo_corridors: bool,
+    /// With target reasoning: the child of a target split that keeps the other agent off the
+    /// finished agent's goal keeps every agent off it (replanning all that pass there later), as
+    /// CBSH2-RTC's length constraint does. Sound in both semantics.
+    pub shared_targets: bool,
     /// The suboptimality bound w >= 1: 1 is optimal CBS; above, the high level is a focal search
     /// (`open.rs`; for the sum of costs EECBS, [`crate::eecbs`]) and the plan costs at most w
     /// times the lower bound it reports.
@@ -188,6 +199,8 @@ impl Default for CbsConfig {
             targets: true,
             rectangles: true,
             corridors: true,
+            pseudo_corridors: true,
+            shared_targets: true,
             suboptimality: 1.0,
             objective: Objective::Soc,
             k_robust: 0,
@@ -247,12 +260,27 @@ impl Cardinality {
 
 /// Which reasoning a split comes from. Among conflicts of one cardinality, CBSH2-RTC splits first
 /// on target, then corridor, then rectangle, then plain conflicts (Li et al. 2021, AIJ).
-#[derive(Copy, Clone, Debug, PartialEq, Eq, PartialOrd, Ord)]
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
 enum SplitKind {
     Plain,
     Rectangle,
     Corridor,
+    /// A corridor split of a head-on meeting outside corridors ([`crate::pseudo_corridor`]):
+    /// ranked as a corridor split, as CBSH2-RTC does.
+    PseudoCorridor,
     Target,
+}
+
+impl SplitKind {
+    /// Higher is split on first (among conflicts of one cardinality).
+    fn rank(self) -> u8 {
+        match self {
+            SplitKind::Plain => 0,
+            SplitKind::Rectangle => 1,
+            SplitKind::Corridor | SplitKind::PseudoCorridor => 2,
+            SplitKind::Target => 3,
+        }
+    }
 }
 
 /// A conflict's best split with its cardinality.
@@ -300,8 +328,17 @@ struct Cbs<'s, 'a> {
     byte_limit: Option<u64>,
     low: LowLevel,
     arrival: ArrivalScratch,
+    /// Pseudo-corridor reasoning: the distance searches' scratch.
+    astar: AstarScratch,
     /// Corridor reasoning: earliest arrivals per (path, vertex).
     arrival_cache: FxHashMap<(PathLoc, VertexId), u32>,
+    /// Pseudo-corridor reasoning: distances to a vertex avoiding an edge, per (start, vertex,
+    /// edge), with the limit they were searched to.
+    avoid_cache: FxHashMap<AvoidKey, (u32, u32)>,
+    /// Pseudo-corridor reasoning (see [`crate::pseudo_corridor`]), with corridor reasoning.
+    pseudo_corridors: bool,
+    /// Target splits keep every other agent off the goal ([`Cbs::target_owner`]).
+    shared_targets: bool,
     finder: ConflictFinder,
     table: ConstraintTable,
     cat: AvoidanceTable,
@@ -458,6 +495,7 @@ pub(crate) fn stats_json(s: &SolveStats) -> serde_json::Map<String, serde_json::
     let mut m = search_stats_json(s);
     m.insert("rectangle_splits".into(), s.rectangle_splits.into());
     m.insert("corridor_splits".into(), s.corridor_splits.into());
+    m.insert("pseudo_corridor_splits".into(), s.pseudo_corridor_splits.into());
     m
 }
 
@@ -517,6 +555,23 @@ pub(crate) fn make_plan<P: AsRef<[StateId]>>(
     plan
 }
 
+/// A child of a split before it enters the tree: the constraint (on `key`, an agent or
+/// [`ct::all_but`] one) and the paths it replans.
+struct Child {
+    key: usize,
+    constraint: Constraint,
+    planned: Vec<Replanned>,
+    g: u64,
+    conflicts: Vec<Conflict>,
+    /// One path replanned, at its old cost (a bypass candidate).
+    same_cost: bool,
+}
+
+/// True when `path` is at `v` at some time >= `t` (resting at its end after it).
+fn visits_from(path: &[VertexId], v: VertexId, t: u32) -> bool {
+    path.last() == Some(&v) || path.iter().skip(t as usize).any(|&u| u == v)
+}
+
 /// The heap memory of a conflict list, bytes.
 fn conflict_bytes(c: &Vec<Conflict>) -> u64 {
     (std::mem::size_of::<Conflict>() * c.capacity()) as u64
@@ -559,7 +614,14 @@ impl<'s, 'a> Cbs<'s, 'a> {
             node_limit,
             low: LowLevel::new(),
             arrival: ArrivalScratch::default(),
+            astar: AstarScratch::default(),
             arrival_cache: FxHashMap::default(),
+            avoid_cache: FxHashMap::default(),
+            shared_targets: config.shared_targets,
+            pseudo_corridors: config.corridors
+                && config.pseudo_corridors
+                && config.k_robust == 0
+                && sh.states.is_grid(),
             finder: ConflictFinder::new(n),
             table: ConstraintTable::default(),
             cat: AvoidanceTable::default(),
@@ -682,6 +744,9 @@ impl<'s, 'a> Cbs<'s, 'a> {
                     continue;
                 };
                 self.tree[id as usize].h = Some(h);
+                if id == 0 {
+                    self.stats.root_lower_bound = g + h;
+                }
                 if g + h > entry.f {
                     // Re-queue with the better bound (lazy heuristic evaluation).
                     self.bytes += conflict_bytes(&conflicts);
@@ -692,40 +757,63 @@ impl<'s, 'a> Cbs<'s, 'a> {
             }
             // The earliest of the conflicts of the highest (cardinality, kind).
             let pick = (0..classified.len())
-                .max_by_key(|&i| (classified[i].class.rank(), classified[i].kind, std::cmp::Reverse(i)))
+                .max_by_key(|&i| (classified[i].class.rank(), classified[i].kind.rank(), std::cmp::Reverse(i)))
                 .unwrap_or(0);
             let chosen = classified[pick];
             match chosen.kind {
                 SplitKind::Rectangle => self.stats.rectangle_splits += 1,
                 SplitKind::Corridor => self.stats.corridor_splits += 1,
+                SplitKind::PseudoCorridor => self.stats.pseudo_corridor_splits += 1,
                 SplitKind::Plain | SplitKind::Target => {}
             }
             self.stats.expanded += 1;
-            let mut children = Vec::with_capacity(2);
-            for (agent, constraint) in chosen.split {
+            let mut children: Vec<Child> = Vec::with_capacity(2);
+            'children: for (agent, constraint) in chosen.split {
                 last_agent = self.agents[agent];
-                self.load_constraints(id, agent);
-                self.table.add(constraint);
-                self.cat.hold(&paths, agent);
-                let (path, states) = match self.plan_agent(agent) {
-                    Search::Found(p) => self.project(p),
-                    Search::NoPath => continue,
-                    Search::Timeout => return Ended::TimeLimit,
+                // Target split: the child keeping `agent` off the other's goal from t on keeps
+                // every agent but the other off it (see [`Cbs::target_owner`]).
+                let owner = self.target_owner(&chosen, agent);
+                let key = owner.map_or(agent, ct::all_but);
+                let replan: Vec<usize> = match (owner, constraint) {
+                    (Some(m), Constraint::VertexFrom { v, t }) => {
+                        (0..paths.len()).filter(|&i| i != m && (i == agent || visits_from(&paths[i], v, t))).collect()
+                    }
+                    _ => vec![agent],
                 };
-                let same_cost = path.len() == paths[agent].len();
                 let mut child_paths = paths.clone();
-                child_paths[agent] = path.clone();
+                let mut child_conflicts: Option<Vec<Conflict>> = None;
+                let mut planned = Vec::with_capacity(replan.len());
+                for &r in &replan {
+                    self.load_constraints(id, r);
+                    self.table.add(constraint);
+                    self.cat.hold(&child_paths, r);
+                    let (path, states) = match self.plan_agent(r) {
+                        Search::Found(p) => self.project(p),
+                        Search::NoPath => continue 'children,
+                        Search::Timeout => return Ended::TimeLimit,
+                    };
+                    child_paths[r] = path.clone();
+                    let before = child_conflicts.take();
+                    child_conflicts =
+                        Some(self.child_conflicts(before.as_deref().unwrap_or(&conflicts), &child_paths, r));
+                    planned.push(Replanned { agent: r, path, states, mdd: None });
+                }
+                if planned.len() > 1 {
+                    self.stats.shared_target_children += 1;
+                }
+                let same_cost = planned.len() == 1 && planned[0].path.len() == paths[planned[0].agent].len();
                 let child_g = self.objective.of(&child_paths);
-                let child_conflicts = self.child_conflicts(&conflicts, &child_paths, agent);
-                children.push((agent, constraint, path, child_g, child_conflicts, same_cost, states));
+                let conflicts_of_child = child_conflicts.unwrap_or_else(|| conflicts.clone());
+                children.push(Child { key, constraint, planned, g: child_g, conflicts: conflicts_of_child, same_cost });
             }
             // Bypass (Boyarski et al. 2015): a child as cheap as the node with fewer conflicts
             // gives the node its path instead of splitting. The path satisfies the node's
             // constraints (and one more), so the node's g, h and MDDs stay valid.
             // (The replanned agent's own cost must be unchanged, not only the objective: a node's
             // paths are each a shortest one under its constraints.)
-            if let Some(pos) = children.iter().position(|c| c.5 && c.4.len() < conflicts.len()) {
-                let (agent, _, path, _, child_conflicts, _, states) = children.swap_remove(pos);
+            if let Some(pos) = children.iter().position(|c| c.same_cost && c.conflicts.len() < conflicts.len()) {
+                let Child { mut planned, conflicts: child_conflicts, .. } = children.swap_remove(pos);
+                let Replanned { agent, path, states, .. } = planned.swap_remove(0);
                 let (n, slot) = locs[agent];
                 let mdd = self.tree[n as usize].paths[slot].mdd.clone();
                 let node = &mut self.tree[id as usize];
@@ -742,20 +830,23 @@ impl<'s, 'a> Cbs<'s, 'a> {
                 self.open.push(OpenEntry { f: entry.f, conflicts: n_conflicts, id });
                 continue;
             }
-            for (agent, constraint, path, child_g, child_conflicts, _, states) in children {
+            for Child { key, constraint, planned, g: child_g, conflicts: child_conflicts, .. } in children {
                 let n_conflicts = child_conflicts.len();
                 let child = self.tree.len() as u32;
-                let states_len = states.as_ref().map_or(0, |s| 4 * s.len() + 16);
-                self.bytes += (std::mem::size_of::<CtNode>()
-                    + std::mem::size_of::<Replanned>()
-                    + 4 * path.len()
-                    + 40
-                    + states_len) as u64
-                    + conflict_bytes(&child_conflicts);
+                let path_bytes: usize = planned
+                    .iter()
+                    .map(|r| {
+                        std::mem::size_of::<Replanned>()
+                            + 4 * r.path.len()
+                            + 40
+                            + r.states.as_ref().map_or(0, |s| 4 * s.len() + 16)
+                    })
+                    .sum();
+                self.bytes += (std::mem::size_of::<CtNode>() + path_bytes) as u64 + conflict_bytes(&child_conflicts);
                 self.tree.push(CtNode {
                     parent: id,
-                    constraint: Some((agent, constraint)),
-                    paths: vec![Replanned { agent, path, states, mdd: None }],
+                    constraint: Some((key, constraint)),
+                    paths: planned,
                     g: child_g,
                     h: None,
                     conflicts: child_conflicts,
@@ -767,6 +858,23 @@ impl<'s, 'a> Cbs<'s, 'a> {
             }
         }
         Ended::Exhausted { agent: last_agent }
+    }
+
+    /// For the child (`agent`, its constraint) of a target split, with shared targets: the agent
+    /// that finished at the goal (the other child's `FinishAfter`). That child's constraint
+    /// (*not at the goal from t on*) then holds for every agent but it: in a valid plan where it
+    /// rests at its goal from t on, nobody else is there from t on (a vertex conflict in both
+    /// semantics), so the split stays sound (CBSH2-RTC's length constraint does the same).
+    fn target_owner(&self, chosen: &Classified, agent: usize) -> Option<usize> {
+        if !self.shared_targets || chosen.kind != SplitKind::Target {
+            return None;
+        }
+        let [(a, ca), (b, cb)] = chosen.split;
+        match (ca, cb) {
+            (Constraint::FinishAfter { .. }, Constraint::VertexFrom { .. }) if agent == b => Some(a),
+            (Constraint::VertexFrom { .. }, Constraint::FinishAfter { .. }) if agent == a => Some(b),
+            _ => None,
+        }
     }
 
     /// CG: minimum vertex cover of the cardinal-conflict graph.
@@ -831,6 +939,8 @@ impl<'s, 'a> Cbs<'s, 'a> {
             targets: self.targets,
             rectangles: self.rectangles,
             corridors: self.corridors,
+            pseudo_corridors: self.pseudo_corridors,
+            shared_targets: self.shared_targets,
             ..CbsConfig::default()
         };
         let mut sub = Cbs::new(self.sh, vec![self.agents[a], self.agents[b]], base, &config, Some(PAIR_NODE_LIMIT));

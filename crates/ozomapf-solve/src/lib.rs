@@ -27,6 +27,7 @@
 //! bounded-suboptimal solver), [`rotation`] (rotation-aware planning with the CBS),
 //! [`brute_force`] (the reference).
 
+pub mod arrival;
 pub mod auto;
 pub mod avoidance;
 pub mod brute_force;
@@ -47,6 +48,7 @@ pub mod m2u_split;
 pub mod mdd;
 mod open;
 pub mod outcome;
+pub mod pseudo_corridor;
 pub mod rectangle;
 pub mod rotation;
 pub mod sat;

@@ -3,7 +3,8 @@
 //!
 //! The rule ([`choose`]): on a map of at most [`SAT_MAX_FREE_TILES`] free tiles with at least
 //! [`SAT_MIN_AGENTS`] agents, CBS for at most [`CBS_NODES_FIRST`] constraint-tree expansions and,
-//! if it has not finished by then, MDD-SAT for the rest of the time limit ([`Choice::CbsThenSat`]);
+//! if it has not finished by then, MDD-SAT for the rest of the time limit, starting at the lower
+//! bound CBS proved (the bounds below it are unsatisfiable) ([`Choice::CbsThenSat`]);
 //! CBS alone otherwise, and whenever the options ask for what only CBS does (a makespan
 //! objective, K-robustness, a suboptimality bound). Why (measured on the dense family,
 //! docs/solvers.md "Small dense maps"): CBS solves most small instances in well under a
@@ -64,7 +65,11 @@ pub fn solve(instance: &Instance, opts: &SolveOptions, config: &CbsConfig) -> So
             };
             let rest = opts.time_limit.map(|t| t.saturating_sub(started.elapsed()));
             let opts = SolveOptions { time_limit: rest, ..opts.clone() };
-            let sat = SatConfig { memory_limit_mib: config.memory_limit_mib, ..SatConfig::default() };
+            let sat = SatConfig {
+                memory_limit_mib: config.memory_limit_mib,
+                lower_bound: Some(cbs_stats.lower_bound),
+                ..SatConfig::default()
+            };
             let mut out = crate::sat::solve(instance, &opts, &sat);
             if let SolveOutcome::NoPlan { reason, stats } = &mut out {
                 stats.time_s = started.elapsed().as_secs_f64();

@@ -122,3 +122,44 @@ fn a_spent_memory_budget_is_reported_as_the_memory_limit() {
     let out = solve(&inst, &SolveOptions::default(), &config);
     assert!(matches!(out, SolveOutcome::NoPlan { reason: NoPlanReason::MemoryLimit { .. }, .. }), "{out:?}");
 }
+
+#[test]
+fn a_lower_bound_proven_elsewhere_starts_the_bounds_there_and_keeps_the_optimum() {
+    // As `auto` does: CBS for a few nodes, its lower bound handed to SAT; and the two extremes,
+    // the optimum itself (the first bound asked is satisfiable) and a bound below the sum of
+    // distances (as without one).
+    let mut rng = Rng::new(1516);
+    let (mut checked, mut raised) = (0, 0);
+    for case in 0..80 {
+        let inst = random_instance(&mut rng, 5);
+        let semantics = Semantics::ALL[case % 2];
+        let opts = SolveOptions { semantics, time_limit: None, seed: 0 };
+        let BruteForce::Optimal(best) = optimal_cost(&inst, semantics, 40_000) else { continue };
+        let with = |lower_bound| SatConfig { lower_bound: Some(lower_bound), ..SatConfig::default() };
+        let at_optimum = solve(&inst, &opts, &with(best));
+        assert_eq!(check(&inst, semantics, &at_optimum), best, "{semantics} {inst:?}");
+        let SolveOutcome::Solved { stats, .. } = &at_optimum else { unreachable!("checked") };
+        assert_eq!(stats.expanded, 1, "one bound asked: {semantics} {inst:?}");
+        assert_eq!(check(&inst, semantics, &solve(&inst, &opts, &with(0))), best, "{semantics} {inst:?}");
+        let cbs = ozomapf_solve::CbsConfig { node_limit: Some(3), ..ozomapf_solve::CbsConfig::default() };
+        let cbs_bound = match ozomapf_solve::solve_with(&inst, &opts, &cbs) {
+            SolveOutcome::NoPlan { reason: NoPlanReason::TimeLimit { lower_bound }, .. } => lower_bound,
+            SolveOutcome::Solved { cost, .. } => cost,
+            other => panic!("{semantics} {inst:?}: {other:?}"),
+        };
+        assert!(cbs_bound <= best, "CBS's bound {cbs_bound} above the optimum {best}");
+        let sum_of_distances = optimal_sum_of_distances(&inst);
+        raised += usize::from(cbs_bound > sum_of_distances);
+        assert_eq!(check(&inst, semantics, &solve(&inst, &opts, &with(cbs_bound))), best, "{semantics} {inst:?}");
+        checked += 1;
+    }
+    eprintln!("{checked} checked, {raised} raised");
+    assert!(checked >= 45 && raised >= 5, "{checked} checked, {raised} with CBS's bound above the distances");
+}
+
+/// The sum of the agents' distances (the bound SAT starts at without one given).
+fn optimal_sum_of_distances(inst: &Instance) -> u64 {
+    let out = solve(inst, &SolveOptions::default(), &SatConfig { bound_limit: Some(0), ..SatConfig::default() });
+    let SolveOutcome::NoPlan { reason: NoPlanReason::TimeLimit { lower_bound }, .. } = out else { panic!("{out:?}") };
+    lower_bound
+}

@@ -1,6 +1,7 @@
 //! An optimal solver for small dense instances: MDD-SAT (Surynek, Felner, Stern and Boyarski
 //! 2016, ECAI), the sum of costs bounded by a cardinality constraint, the bound raised one at a
-//! time from the sum of the agents' distances until the formula is satisfiable (`--solver sat`).
+//! time from the sum of the agents' distances (or from a lower bound proven elsewhere,
+//! [`SatConfig::lower_bound`]) until the formula is satisfiable (`--solver sat`).
 //!
 //! Where CBS struggles (nearly every pair of agents conflicts, so its constraint tree explodes),
 //! a SAT solver reasons about all agents at once: [`encode`] builds the time-expanded MDDs of the
@@ -35,11 +36,14 @@ pub struct SatConfig {
     /// time limit (the same point on every machine; the tests of instances with no plan use it).
     /// `None` (the default): none.
     pub bound_limit: Option<u32>,
+    /// A lower bound on the optimal sum of costs proven elsewhere (CBS's, in `auto`): the bounds
+    /// below it are not asked (`None` or anything below the sum of distances: start there).
+    pub lower_bound: Option<u64>,
 }
 
 impl Default for SatConfig {
     fn default() -> Self {
-        SatConfig { memory_limit_mib: Some(crate::DEFAULT_MEMORY_LIMIT_MIB), bound_limit: None }
+        SatConfig { memory_limit_mib: Some(crate::DEFAULT_MEMORY_LIMIT_MIB), bound_limit: None, lower_bound: None }
     }
 }
 
@@ -81,10 +85,14 @@ pub fn solve(instance: &Instance, opts: &SolveOptions, config: &SatConfig) -> So
     };
     let byte_limit = config.memory_limit_mib.map_or(u64::MAX, |m| m << 20);
     let sum_of_distances = stats.lower_bound;
-    let mut delta = 0u32;
+    // Every bound below a proven lower bound is unsatisfiable: start at it.
+    let mut delta = config.lower_bound.map_or(0, |lb| lb.saturating_sub(sum_of_distances)) as u32;
+    stats.lower_bound += delta as u64;
     let mut enc: Option<encode::Encoding> = None;
     loop {
-        if deadline.is_some_and(|d| Instant::now() >= d) || config.bound_limit.is_some_and(|n| delta >= n) {
+        if deadline.is_some_and(|d| Instant::now() >= d)
+            || config.bound_limit.is_some_and(|n| stats.expanded >= n as u64)
+        {
             let lower_bound = stats.lower_bound;
             return finish(stats, NoPlanReason::TimeLimit { lower_bound });
         }

@@ -8,12 +8,12 @@
 //! are the breadth-first distances, the tests check them). What differs is the storage, built for
 //! thousands of agents on large maps:
 //! - the free vertices are numbered compactly (blocked tiles take no room), tile by tile
-//!   ([`TILE`] x [`TILE`] tiles), so that the states near one another share a block;
+//!   (`TILE` x `TILE` tiles), so that the states near one another share a block;
 //! - one `u32` per state holds both the search's best distance so far and whether it is closed
 //!   (0: not met yet, so a table starts as zeroed memory);
-//! - a table holds blocks of [`BLOCK`] states, allocated when the search first writes into one:
+//! - a table holds blocks of `BLOCK` states, allocated when the search first writes into one:
 //!   an agent whose search stays in a corridor of the map pays for that corridor only. When all
-//!   tables together would be small ([`DENSE_BYTES`]), every block is allocated at once, in one
+//!   tables together would be small (`DENSE_BYTES`), every block is allocated at once, in one
 //!   zeroed array per agent.
 //!
 //! [`Dist::bytes`] counts the memory the tables hold, for the solver's memory budget.

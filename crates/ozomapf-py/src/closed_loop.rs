@@ -8,12 +8,13 @@
 
 use crate::errors::{input_error, value_error};
 use crate::sim::{noise, program, run_row};
+use ozomapf_program::Program;
 use ozomapf_show::Show;
 use ozomapf_sim::closed_loop::{
     run_many_closed_loop, simulate_closed_loop, CameraModel, ClosedLoopOptions, ClosedLoopRun, Monitor, MonitorParams,
     Observation,
 };
-use ozomapf_sim::SimOptions;
+use ozomapf_sim::{NoiseConfig, SimOptions};
 use pyo3::prelude::*;
 
 fn camera(camera_toml: Option<&str>, source: &str) -> PyResult<CameraModel> {
@@ -50,12 +51,25 @@ fn simulate_show_closed_loop(
     camera_toml: Option<&str>,
     camera_source: &str,
 ) -> PyResult<String> {
+    let (show, program, noise, cl) = inputs(py, show_json, program_ozocode, noise_toml, camera_toml, camera_source)?;
+    let opts = SimOptions { seed, run_index, record_trace, ..SimOptions::default() };
+    Ok(py.detach(|| run_json(&simulate_closed_loop(&show, &program, &noise, &opts, &cl)).to_string()))
+}
+
+/// The show, robot program, noise and monitor options both closed-loop entry points read.
+fn inputs(
+    py: Python<'_>,
+    show_json: &str,
+    program_ozocode: Option<&str>,
+    noise_toml: Option<&str>,
+    camera_toml: Option<&str>,
+    camera_source: &str,
+) -> PyResult<(Show, Program, NoiseConfig, ClosedLoopOptions)> {
     let show = py.detach(|| Show::from_json(show_json, "show")).map_err(input_error)?;
     let program = program(&show, program_ozocode)?;
     let noise = noise(noise_toml)?;
     let cl = ClosedLoopOptions { camera: camera(camera_toml, camera_source)?, ..Default::default() };
-    let opts = SimOptions { seed, run_index, record_trace, ..SimOptions::default() };
-    Ok(py.detach(|| run_json(&simulate_closed_loop(&show, &program, &noise, &opts, &cl)).to_string()))
+    Ok((show, program, noise, cl))
 }
 
 /// `runs` closed-loop runs: a JSON list of `{"run_index", "seed", "outcome", "sim_time_s",
@@ -74,10 +88,7 @@ fn run_experiment_closed_loop(
     camera_toml: Option<&str>,
     camera_source: &str,
 ) -> PyResult<String> {
-    let show = py.detach(|| Show::from_json(show_json, "show")).map_err(input_error)?;
-    let program = program(&show, program_ozocode)?;
-    let noise = noise(noise_toml)?;
-    let cl = ClosedLoopOptions { camera: camera(camera_toml, camera_source)?, ..Default::default() };
+    let (show, program, noise, cl) = inputs(py, show_json, program_ozocode, noise_toml, camera_toml, camera_source)?;
     let json = py.detach(|| {
         let opts = SimOptions { seed, ..SimOptions::default() };
         let list: Vec<serde_json::Value> = run_many_closed_loop(&show, &program, &noise, &opts, &cl, runs, threads)

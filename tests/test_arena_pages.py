@@ -184,3 +184,33 @@ def test_the_clock_estimate_recovers_a_known_offset_and_drift(browser: Browser, 
         assert got["drift_ppm"] == pytest.approx(-300, abs=150)
     finally:
         page.close()
+
+
+def test_the_readiness_marks_follow_a_new_arrangement(browser: Browser, server: Any) -> None:
+    """A new arrangement moves the map on a screen whose window keeps its size: the checklist's marks
+    at the start tiles must move with it (they once waited for a change of the window's size)."""
+    before = get(server.base_url, "/api/arena").json()["layout"]
+    page = open_screen(browser, server, 0)
+    mark_at_start = """() => {
+        const a = window.ozomapf.show().agents[0];
+        const t = window.ozomapf.show().display.tile_mm;
+        const [x, y] = window.ozomapf.toScreen([a.start[0] * t, a.start[1] * t]);
+        const m = document.querySelector(`.ready-mark[data-robot="${a.name}"]`);
+        if (!m) return false;
+        const r = m.getBoundingClientRect();
+        return Math.abs(r.left - x) < 1 && Math.abs(r.top - y) < 1;
+    }"""
+    try:
+        page.wait_for_function(mark_at_start)
+        screens = [{k: s[k] for k in ("x_mm", "y_mm", "rotation_deg")} for s in before["screens"]]
+        screens[0]["x_mm"] += 12
+        screens[0]["y_mm"] += 7
+        r = post(server.base_url, "/api/arena/layout", {"screens": screens})
+        assert r.status == 200
+        want = expected_css(_wait_layout(server, before["version"] + 1), 0, (0.0, 0.0))
+        page.wait_for_function("(want) => Math.abs(ozomapf.toScreen([0, 0])[0] - want) < 1e-6", arg=want[0])
+        page.wait_for_function(mark_at_start, timeout=5_000)
+    finally:
+        page.close()
+        back = [{k: s[k] for k in ("x_mm", "y_mm", "rotation_deg")} for s in before["screens"]]
+        post(server.base_url, "/api/arena/layout", {"screens": back})

@@ -129,7 +129,10 @@ export function createReadiness({ show, api, doc = document }) {
 
   function place() {
     const cal = api.calibration();
-    const key = `${cal.pxPerMm}|${api.state().rotated}|${innerWidth}x${innerHeight}`;
+    // The key is the map's transform itself (where two of its points land), not the window's size:
+    // an interval tick between a resize and the page's own re-layout would otherwise store the new
+    // size with the old transform and never place the marks again.
+    const key = `${cal.pxPerMm}|${api.toScreen([0, 0])}|${api.toScreen([1000, 1000])}|${innerWidth}x${innerHeight}`;
     if (key === layoutKey) return;
     layoutKey = key;
     const tiles = [];

@@ -182,7 +182,13 @@ def test_a_killed_writer_loses_no_committed_record(tmp_path: Path, attempt: int)
     assert first, child.stderr.read() if child.stderr else "no output"
     time.sleep(delay_s)
     child.send_signal(signal.SIGKILL)
-    rest, _ = child.communicate()
+    child.wait()
+    # Read the rest through the same buffered reader as the first line: communicate() would read
+    # the pipe beneath it and lose the lines readline() had already buffered past the first (a
+    # loaded machine's slow parent finds several waiting: seen as 4 "stored but not printed").
+    rest = child.stdout.read()
+    assert child.stderr is not None
+    child.stderr.read()
     assert child.returncode == -signal.SIGKILL
     printed: dict[int, int] = {}
     for line in (first + rest).splitlines(keepends=True):

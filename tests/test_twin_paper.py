@@ -13,7 +13,16 @@ from pathlib import Path
 import pytest
 from conftest import Result
 
-from ozomapf.twin.calibrate import PAPER_RUNS, PAPER_TABLE4, fit, noise_toml, score
+from ozomapf.twin.calibrate import (
+    CHECK_RUNS,
+    PAPER_RUNS,
+    PAPER_TABLE4,
+    fit,
+    noise_toml,
+    score,
+    within_probability,
+    within_score,
+)
 from ozomapf.twin.tables import Row, wilson_interval
 
 Cli = Callable[..., Result]
@@ -74,3 +83,32 @@ def test_the_score_prefers_the_papers_counts_and_the_fit_finds_the_best_grid_val
     assert noise_toml({"wait_turn.wrong_p": 0.2, "uturn.skip_p": 0.01}) == (
         "[wait_turn]\nwrong_p = 0.2\n\n[uturn]\nskip_p = 0.01\n\n"
     )
+
+
+def test_the_within_score_predicts_how_often_a_check_lands_inside_the_intervals() -> None:
+    """within_probability against a Monte Carlo of the check it predicts (96 binomial runs per
+    row at the rows' smoothed rates, every row inside the paper's interval), and its verdicts on
+    the paper's own rates and on a twin that never fails rotation."""
+    import random
+
+    def rows(success_of: Callable[[str], int], runs: int) -> list[Row]:
+        return [Row(name, runs=runs, success=success_of(name)) for name in PAPER_TABLE4]
+
+    twin = rows(lambda n: {"rotation": 89, "swap": 82, "ordering_m2u": 75}.get(n, 92), 96)
+    rng = random.Random(12)
+    draws = 4000
+    inside = 0
+    for _ in range(draws):
+        ok = True
+        for row in twin:
+            p = (row.success + 0.5) / (row.runs + 1.0)
+            k = sum(rng.random() < p for _ in range(CHECK_RUNS))
+            lo, hi = wilson_interval(PAPER_TABLE4[row.plan][0], PAPER_RUNS)
+            ok = ok and lo <= k / CHECK_RUNS <= hi
+        inside += ok
+    assert within_probability(twin) == pytest.approx(inside / draws, abs=0.03)
+    paper = rows(lambda n: PAPER_TABLE4[n][0] * 3, 96)
+    assert within_probability(paper) > 0.5
+    never_fails = rows(lambda n: 96 if n == "rotation" else PAPER_TABLE4[n][0] * 3, 96)
+    assert within_probability(never_fails) < 0.05
+    assert within_score(never_fails) > within_score(paper)

@@ -4,10 +4,15 @@ Table 4 (32 runs per plan on the paper's display, the ``paper`` profile preset):
 of the detection failures (U-turn codes skipped and doubled, wrong orientations after a wait on a
 turn, missed bars) are fitted by coordinate descent over a documented grid: each parameter in turn
 takes the grid value with the best score, the others held, until a sweep changes nothing (or
-``sweeps`` are done). The score is the multinomial negative log-likelihood of the paper's counts
-(success, collision, incorrect detection, lost line; the paper has no lost line) under the twin's
-smoothed class frequencies, pooled over the fit seeds: it rewards the right success rate and the
-right causes. Table 2 (the desynchronisation study, ``ozomapf desync``) fixes the speed noise
+``sweeps`` are done). Two scores, pooled over the fit seeds: ``within`` (the default) is minus the
+log of the probability that a fresh check of ``CHECK_RUNS`` runs per plan (three seeds of 32) puts
+every row's success rate inside the paper's 95 % Wilson interval, each row's count binomial at the
+twin's smoothed rate: the done-when of issue 12, asked of the twin's expected table rather than of
+one draw. ``likelihood`` is the multinomial negative log-likelihood of the paper's counts (success,
+collision, incorrect detection, lost line; the paper has no lost line) under the twin's smoothed
+class frequencies: it rewards the right causes too, but the paper's 32 of 32 on both snakes pull
+the colour misreads down until rotation (whose failures are misreads only) sits at the top of its
+interval; docs/twin.md compares the two. Table 2 (the desynchronisation study, ``ozomapf desync``) fixes the speed noise
 (docs/desync.md); this module reports it for the fitted noise, it does not refit it.
 
 ``python -m ozomapf.twin.calibrate`` (or ``scripts/calibrate-twin``) reproduces the fit and the
@@ -46,11 +51,15 @@ PAPER_RUNS = 32
 #: range (docs/twin.md).
 GRID: dict[str, tuple[float, ...]] = {
     "curve.slowdown": (0.0, 0.03, 0.06, 0.1),
-    "wait_turn.wrong_p": (0.1, 0.15, 0.2),
-    "uturn.skip_p": (0.02, 0.03, 0.05),
-    "uturn.twice_p": (0.01, 0.02),
+    "color.misread_p": (0.002, 0.004, 0.005, 0.006, 0.008),
+    "wait_turn.wrong_p": (0.15, 0.2, 0.25),
+    "uturn.skip_p": (0.005, 0.01, 0.02, 0.03),
+    "uturn.twice_p": (0.0, 0.005, 0.01, 0.02),
     "intersection.miss_p": (0.002, 0.005),
 }
+
+#: Runs per plan of the check the ``within`` score predicts: three seeds of the paper's 32.
+CHECK_RUNS = 96
 
 #: The noise before issue 12's calibration (session 4's defaults): no wrong orientation after a
 #: wait on a turn, 10 % slower on curves.
@@ -114,6 +123,28 @@ def score(rows: Sequence[Row]) -> float:
     return total
 
 
+def within_probability(rows: Sequence[Row], runs: int = CHECK_RUNS) -> float:
+    """The probability that a check of ``runs`` runs per plan puts every row's success rate inside
+    the paper's 95 % Wilson interval, each row's successes binomial at its smoothed rate
+    ``(success + 0.5) / (runs + 1)``, the rows independent."""
+    total = 1.0
+    for row in rows:
+        p = (row.success + 0.5) / (row.runs + 1.0)
+        lo, hi = wilson_interval(paper_counts(row.plan)[0], PAPER_RUNS)
+        inside = [k for k in range(runs + 1) if lo - 1e-12 <= k / runs <= hi + 1e-12]
+        total *= sum(math.comb(runs, k) * p**k * (1.0 - p) ** (runs - k) for k in inside)
+    return total
+
+
+def within_score(rows: Sequence[Row]) -> float:
+    """Minus the log of :func:`within_probability` (smaller is better, as :func:`score`)."""
+    return -math.log(max(within_probability(rows), 1e-300))
+
+
+#: The scores ``fit`` can minimise, by the name ``--objective`` gives them.
+OBJECTIVES: dict[str, Callable[[Sequence[Row]], float]] = {"within": within_score, "likelihood": score}
+
+
 def within(row: Row) -> bool:
     """Whether the row's success rate lies within the paper's 95 % Wilson interval."""
     lo, hi = wilson_interval(paper_counts(row.plan)[0], PAPER_RUNS)
@@ -134,8 +165,10 @@ def fit(
     grid: dict[str, tuple[float, ...]] = GRID,
     sweeps: int = 2,
     say: Callable[[str], None] = lambda _: None,
+    objective: Callable[[Sequence[Row]], float] = score,
 ) -> Fit:
-    """Coordinate descent over ``grid`` from ``start``; ``evaluate(params)`` gives the rows."""
+    """Coordinate descent over ``grid`` from ``start``, minimising ``objective`` of the rows;
+    ``evaluate(params)`` gives the rows."""
     cache: dict[tuple[tuple[str, float], ...], tuple[float, list[Row]]] = {}
     log: list[str] = []
 
@@ -143,8 +176,8 @@ def fit(
         key = tuple(sorted(p.items()))
         if key not in cache:
             rows = evaluate(p)
-            cache[key] = (score(rows), rows)
-            line = f"{score(rows):8.2f}  " + "  ".join(f"{k}={v:g}" for k, v in p.items())
+            cache[key] = (objective(rows), rows)
+            line = f"{objective(rows):8.2f}  " + "  ".join(f"{k}={v:g}" for k, v in p.items())
             line += "  |  " + " ".join(f"{r.success}" for r in rows)
             log.append(line)
             say(line)
@@ -198,7 +231,26 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap.add_argument("--no-sensitivity", action="store_true", help="skip the half / 1.5x table")
     ap.add_argument("--check-only", action="store_true", help="no fit: check the default noise")
     ap.add_argument("--json", metavar="FILE", help="write the fit as JSON")
+    ap.add_argument(
+        "--objective", choices=sorted(OBJECTIVES), default="within", help="the score to minimise (default: within)"
+    )
+    ap.add_argument(
+        "--start",
+        metavar="KEY=VALUE",
+        nargs="+",
+        default=[],
+        help="start the descent here (section.key=value) instead of at the default noise",
+    )
     args = ap.parse_args(argv)
+    start: Params = {}
+    for item in args.start:
+        key, _, value = item.partition("=")
+        if key not in GRID:
+            ap.error(f"--start {item}: {key!r} is not a fitted parameter ({', '.join(GRID)})")
+        try:
+            start[key] = float(value)
+        except ValueError:
+            ap.error(f"--start {item}: {value!r} is not a number")
 
     plans = paper_plans()
 
@@ -217,9 +269,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.check_only:
         return 0 if all(within(r) for r in before) else 1
     result = fit(
-        on(args.fit_seeds), {**default, **{k: BEFORE[k] for k in ("curve.slowdown",)}}, sweeps=args.sweeps, say=say
+        on(args.fit_seeds), {**default, **start}, sweeps=args.sweeps, say=say, objective=OBJECTIVES[args.objective]
     )
-    say(f"fitted: {result.params} (score {result.score:.2f})")
+    say(f"fitted: {result.params} ({args.objective} score {result.score:.2f})")
+    say(f"  a check of {CHECK_RUNS} runs per plan all within, predicted: {within_probability(result.rows):.2f}")
     after = table4(plans, result.params, args.check_seeds, args.runs)
     say(f"fitted noise on the check seeds {args.check_seeds}:\n{format_rows(after)}")
     doc.update(fitted=result.params, log=result.log, after=[r.to_json() for r in after])

@@ -28,15 +28,22 @@ def cluster() -> Iterator[DaskRunner]:
         runner.close()
 
 
+#: Stronger than the default noise (which the calibration may make rarer): runs that fail often
+#: enough for an equality of outcomes to compare failures as well as successes.
+NOISY = "[uturn]\nskip_p = 0.1\ntwice_p = 0.05\n\n[color]\nmisread_p = 0.01\n"
+
+
 def test_experiment_on_a_local_cluster_prints_the_same_table(cli: Cli, tmp_path: Path) -> None:
-    args = ("swap", "--semantics", "standard", "--runs", "16", "--seed", "14", "--no-plot")
+    (tmp_path / "noisy.toml").write_text(NOISY)
+    args = ("swap", "--semantics", "standard", "--runs", "16", "--seed", "14", "--noise", str(tmp_path / "noisy.toml"))
+    args += ("--no-plot",)
     here = cli("experiment", *args, "--threads", "1", "--json", tmp_path / "a.json")
     dask = cli("experiment", *args, "--scheduler", "local:2", "--json", tmp_path / "b.json")
     assert here.code == 0 and dask.code == 0, dask.err
     assert here.out == dask.out
     a, b = (json.loads((tmp_path / f"{n}.json").read_text()) for n in "ab")
     assert a["rows"] == b["rows"] and a["failures"] == b["failures"]
-    # Under the default noise swap fails sometimes: the comparison compares outcomes of both kinds.
+    # Under this noise swap fails sometimes: the comparison compares outcomes of both kinds.
     assert 0 < a["rows"][0]["success"] < 16
 
 
@@ -52,7 +59,7 @@ def test_run_experiment_api_on_the_cluster(cluster: DaskRunner) -> None:
 def test_a_strategys_runs_are_the_same_on_threads_and_on_dask(cluster: DaskRunner) -> None:
     probs = load_problems([("swap", ozomapf.load_instance("swap"))], "standard")
     s = Strategy({**DEFAULT_PARAMS, "trail_s": 1.3, "uturn_weight": 1.0})
-    noise = _core.noise_preset("default")
+    noise = NOISY
     a = evaluate(s, probs, runs=6, seed=2, trial=7, noise_toml=noise, runner=ThreadRunner(1))
     b = evaluate(s, probs, runs=6, seed=2, trial=7, noise_toml=noise, runner=cluster)
     assert a.failures == b.failures and a.runs == 6

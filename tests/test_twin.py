@@ -165,15 +165,17 @@ def test_experiment_on_the_papers_maps(cli: Cli, tmp_path: Path) -> None:
 
 
 def test_the_same_seed_gives_the_same_table_at_any_number_of_threads(cli: Cli, tmp_path: Path) -> None:
-    args = ("swap", "ordering", "--runs", "10", "--seed", "11", "--no-plot")
-    _, one = experiment(cli, tmp_path, *args, "--threads", "1", name="t1")
-    _, two = experiment(cli, tmp_path, *args, "--threads", "2", name="t2")
-    _, three = experiment(cli, tmp_path, *args, "--threads", "3", name="t3")
+    # Stronger than the default noise, so that these plans fail sometimes in 10 runs.
+    (tmp_path / "noisy.toml").write_text("[uturn]\nskip_p = 0.1\ntwice_p = 0.05\n\n[color]\nmisread_p = 0.01\n")
+    args = ("swap", "ordering", "--runs", "10", "--noise", str(tmp_path / "noisy.toml"), "--no-plot")
+    _, one = experiment(cli, tmp_path, *args, "--seed", "11", "--threads", "1", name="t1")
+    _, two = experiment(cli, tmp_path, *args, "--seed", "11", "--threads", "2", name="t2")
+    _, three = experiment(cli, tmp_path, *args, "--seed", "11", "--threads", "3", name="t3")
     assert one["rows"] == two["rows"] == three["rows"]
     assert one["failures"] == two["failures"] == three["failures"]
-    # With default noise these plans do fail sometimes: the comparison compares something.
+    # The comparison compares something: some runs fail.
     assert sum(len(f) for f in one["failures"].values()) > 0
-    _, other = experiment(cli, tmp_path, *args[:-2], "12", "--no-plot", name="t4")
+    _, other = experiment(cli, tmp_path, *args, "--seed", "12", name="t4")
     assert other["failures"] != one["failures"]
 
 

@@ -1,5 +1,5 @@
 """The twin against the paper's Table 4 (issue 12's done-when): ``ozomapf experiment --preset paper
---runs 32`` pooled over three seeds the calibration did not fit on (it fitted on 100 and 101,
+--runs 32`` pooled over three seeds the calibration did not fit on (it fitted on 100 to 115,
 docs/twin.md "Calibration"), with the default noise. The oracle is the paper: each row's success
 rate within the paper's 95 % Wilson interval, and the failures of ordering_m2u and rotation mostly
 incorrect detections (the paper's 8 of 8 and 3 of 3)."""

@@ -121,7 +121,7 @@ impl Default for CurveNoise {
 }
 impl Default for ColorNoise {
     fn default() -> Self {
-        ColorNoise { enabled: true, misread_p: 0.002 }
+        ColorNoise { enabled: true, misread_p: 0.005 }
     }
 }
 impl Default for IntersectionNoise {
@@ -131,12 +131,12 @@ impl Default for IntersectionNoise {
 }
 impl Default for UturnNoise {
     fn default() -> Self {
-        UturnNoise { enabled: true, skip_p: 0.03, twice_p: 0.02 }
+        UturnNoise { enabled: true, skip_p: 0.005, twice_p: 0.0 }
     }
 }
 impl Default for WaitTurnNoise {
     fn default() -> Self {
-        WaitTurnNoise { enabled: true, wrong_p: 0.15, angle_deg: 135.0 }
+        WaitTurnNoise { enabled: true, wrong_p: 0.25, angle_deg: 135.0 }
     }
 }
 impl Default for StartNoise {

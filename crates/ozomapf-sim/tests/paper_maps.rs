@@ -103,10 +103,16 @@ fn a_trace_records_every_robot_at_20_hz_and_serialises() {
 fn the_robot_that_decided_a_run_is_named_not_one_that_recovered() {
     // ordering m2u, seed 2, run 16 (issue 12): a2 loses its line for a moment after the start
     // and recovers; a3's U-turn code is not executed, it ends 51 mm from its goal facing the
-    // wrong way: an incorrect detection of a3 (robot 2), not "a2 lost line at 0.01 s".
+    // wrong way: an incorrect detection of a3 (robot 2), not "a2 lost line at 0.01 s". The noise
+    // is the default of then (session 6), pinned here: the case is this run, not the default's.
     let show = paper_show("ordering", Semantics::M2u);
     let opts = SimOptions { seed: 2, run_index: 16, ..SimOptions::default() };
-    let r = simulate(&show, &reflex_program(), &NoiseConfig::default_noise(), &opts);
+    let mut noise = NoiseConfig::default_noise();
+    noise.color.misread_p = 0.002;
+    noise.uturn.skip_p = 0.03;
+    noise.uturn.twice_p = 0.02;
+    noise.wait_turn.wrong_p = 0.15;
+    let r = simulate(&show, &reflex_program(), &noise, &opts);
     let Outcome::Failure { class, robot, detail, .. } = &r.outcome else { panic!("{:?}", r.outcome) };
     assert_eq!((*class, *robot), (ozomapf_sim::FailureClass::IncorrectDetection, 2), "{detail}");
     assert!(detail.contains("faces") && detail.contains("from its goal"), "{detail}");

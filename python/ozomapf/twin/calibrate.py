@@ -61,14 +61,15 @@ GRID: dict[str, tuple[float, ...]] = {
 #: Runs per plan of the check the ``within`` score predicts: three seeds of the paper's 32.
 CHECK_RUNS = 96
 
-#: The noise before issue 12's calibration (session 4's defaults): no wrong orientation after a
-#: wait on a turn, 10 % slower on curves.
+#: The noise before the refit (session 6's defaults, the first fit's result;
+#: examples/noise-session6.toml), printed on the check seeds beside the fit.
 BEFORE: dict[str, float] = {
-    "curve.slowdown": 0.1,
-    "wait_turn.wrong_p": 0.0,
+    "curve.slowdown": 0.0,
+    "color.misread_p": 0.002,
+    "wait_turn.wrong_p": 0.15,
     "uturn.skip_p": 0.03,
     "uturn.twice_p": 0.02,
-    "intersection.miss_p": 0.005,
+    "intersection.miss_p": 0.002,
 }
 
 Params = dict[str, float]
@@ -224,7 +225,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     ap = argparse.ArgumentParser(
         prog="calibrate-twin", description="Fits the twin's detection noise to the paper's Table 4 (docs/twin.md)."
     )
-    ap.add_argument("--fit-seeds", type=int, nargs="+", default=[100, 101], help="seeds the fit runs on")
+    ap.add_argument(
+        "--fit-seeds", type=int, nargs="+", default=list(range(100, 108)), help="seeds the fit runs on (100-107)"
+    )
     ap.add_argument("--check-seeds", type=int, nargs="+", default=[0, 1, 2], help="seeds the fit is checked on")
     ap.add_argument("--runs", type=int, default=32, help="runs per plan and seed")
     ap.add_argument("--sweeps", type=int, default=1, help="coordinate-descent sweeps at most")
@@ -240,6 +243,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         nargs="+",
         default=[],
         help="start the descent here (section.key=value) instead of at the default noise",
+    )
+    ap.add_argument(
+        "--free",
+        metavar="KEY",
+        nargs="+",
+        choices=list(GRID),
+        default=list(GRID),
+        help="fit only these parameters (section.key), the others held at the start (default: all)",
     )
     args = ap.parse_args(argv)
     start: Params = {}
@@ -269,7 +280,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.check_only:
         return 0 if all(within(r) for r in before) else 1
     result = fit(
-        on(args.fit_seeds), {**default, **start}, sweeps=args.sweeps, say=say, objective=OBJECTIVES[args.objective]
+        on(args.fit_seeds),
+        {**default, **start},
+        grid={k: GRID[k] for k in args.free},
+        sweeps=args.sweeps,
+        say=say,
+        objective=OBJECTIVES[args.objective],
     )
     say(f"fitted: {result.params} ({args.objective} score {result.score:.2f})")
     say(f"  a check of {CHECK_RUNS} runs per plan all within, predicted: {within_probability(result.rows):.2f}")

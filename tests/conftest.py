@@ -15,6 +15,11 @@ import pytest
 from ozomapf.cli import main
 
 DATA = Path(__file__).parent / "data"
+
+#: A twin noise stronger than the default (which the calibration may make rarer): runs fail often
+#: enough that a test comparing outcomes (threads against Dask, seed against seed) compares
+#: failures as well as successes.
+NOISY_TOML = "[uturn]\nskip_p = 0.1\ntwice_p = 0.05\n\n[color]\nmisread_p = 0.01\n"
 sys.path.insert(0, str(Path(__file__).parent))  # for the mapfcheck helper
 
 # Ctrl-C as a user's terminal delivers it. A suite started in the background of a non-interactive

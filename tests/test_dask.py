@@ -8,7 +8,7 @@ from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import pytest
-from conftest import Result
+from conftest import NOISY_TOML, Result
 
 import ozomapf
 from ozomapf import _core, twin
@@ -28,13 +28,8 @@ def cluster() -> Iterator[DaskRunner]:
         runner.close()
 
 
-#: Stronger than the default noise (which the calibration may make rarer): runs that fail often
-#: enough for an equality of outcomes to compare failures as well as successes.
-NOISY = "[uturn]\nskip_p = 0.1\ntwice_p = 0.05\n\n[color]\nmisread_p = 0.01\n"
-
-
 def test_experiment_on_a_local_cluster_prints_the_same_table(cli: Cli, tmp_path: Path) -> None:
-    (tmp_path / "noisy.toml").write_text(NOISY)
+    (tmp_path / "noisy.toml").write_text(NOISY_TOML)
     args = ("swap", "--semantics", "standard", "--runs", "16", "--seed", "14", "--noise", str(tmp_path / "noisy.toml"))
     args += ("--no-plot",)
     here = cli("experiment", *args, "--threads", "1", "--json", tmp_path / "a.json")
@@ -59,7 +54,7 @@ def test_run_experiment_api_on_the_cluster(cluster: DaskRunner) -> None:
 def test_a_strategys_runs_are_the_same_on_threads_and_on_dask(cluster: DaskRunner) -> None:
     probs = load_problems([("swap", ozomapf.load_instance("swap"))], "standard")
     s = Strategy({**DEFAULT_PARAMS, "trail_s": 1.3, "uturn_weight": 1.0})
-    noise = NOISY
+    noise = NOISY_TOML
     a = evaluate(s, probs, runs=6, seed=2, trial=7, noise_toml=noise, runner=ThreadRunner(1))
     b = evaluate(s, probs, runs=6, seed=2, trial=7, noise_toml=noise, runner=cluster)
     assert a.failures == b.failures and a.runs == 6

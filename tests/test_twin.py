@@ -16,7 +16,7 @@ from pathlib import Path
 from typing import Any
 
 import pytest
-from conftest import Result
+from conftest import NOISY_TOML, Result
 from server_http import get
 
 import ozomapf
@@ -165,8 +165,7 @@ def test_experiment_on_the_papers_maps(cli: Cli, tmp_path: Path) -> None:
 
 
 def test_the_same_seed_gives_the_same_table_at_any_number_of_threads(cli: Cli, tmp_path: Path) -> None:
-    # Stronger than the default noise, so that these plans fail sometimes in 10 runs.
-    (tmp_path / "noisy.toml").write_text("[uturn]\nskip_p = 0.1\ntwice_p = 0.05\n\n[color]\nmisread_p = 0.01\n")
+    (tmp_path / "noisy.toml").write_text(NOISY_TOML)  # these plans fail sometimes in 10 runs
     args = ("swap", "ordering", "--runs", "10", "--noise", str(tmp_path / "noisy.toml"), "--no-plot")
     _, one = experiment(cli, tmp_path, *args, "--seed", "11", "--threads", "1", name="t1")
     _, two = experiment(cli, tmp_path, *args, "--seed", "11", "--threads", "2", name="t2")

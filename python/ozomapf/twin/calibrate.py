@@ -111,6 +111,11 @@ def paper_counts(plan: str) -> tuple[int, int, int, int]:
     return s, c, i, PAPER_RUNS - s - c - i
 
 
+def paper_interval(plan: str) -> tuple[float, float]:
+    """The paper's 95 % Wilson interval of a plan's success rate (32 runs)."""
+    return wilson_interval(paper_counts(plan)[0], PAPER_RUNS)
+
+
 def score(rows: Sequence[Row]) -> float:
     """The multinomial negative log-likelihood of the paper's counts under the rows' class
     frequencies (each smoothed by a quarter run, so no class is impossible)."""
@@ -131,7 +136,7 @@ def within_probability(rows: Sequence[Row], runs: int = CHECK_RUNS) -> float:
     total = 1.0
     for row in rows:
         p = (row.success + 0.5) / (row.runs + 1.0)
-        lo, hi = wilson_interval(paper_counts(row.plan)[0], PAPER_RUNS)
+        lo, hi = paper_interval(row.plan)
         inside = [k for k in range(runs + 1) if lo - 1e-12 <= k / runs <= hi + 1e-12]
         total *= sum(math.comb(runs, k) * p**k * (1.0 - p) ** (runs - k) for k in inside)
     return total
@@ -148,7 +153,7 @@ OBJECTIVES: dict[str, Callable[[Sequence[Row]], float]] = {"within": within_scor
 
 def within(row: Row) -> bool:
     """Whether the row's success rate lies within the paper's 95 % Wilson interval."""
-    lo, hi = wilson_interval(paper_counts(row.plan)[0], PAPER_RUNS)
+    lo, hi = paper_interval(row.plan)
     return lo <= row.success / row.runs <= hi
 
 
@@ -213,7 +218,7 @@ def sensitivity(evaluate: Callable[[Params], list[Row]], params: Params) -> dict
 def format_rows(rows: Sequence[Row]) -> str:
     lines = [f"{'plan':<28}{'twin':>10}{'C/ID/L':>10}{'paper':>8}  paper 95 % interval  within"]
     for r in rows:
-        lo, hi = wilson_interval(paper_counts(r.plan)[0], PAPER_RUNS)
+        lo, hi = paper_interval(r.plan)
         lines.append(
             f"{r.plan:<28}{r.success:>5}/{r.runs:<4}{r.collision:>4}/{r.incorrect_detection}/{r.lost_line:<3}"
             f"{paper_counts(r.plan)[0]:>5}/32  {lo:.3f}-{hi:.3f}          {'yes' if within(r) else 'NO'}"

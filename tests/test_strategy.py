@@ -16,9 +16,10 @@ import ozomapf
 from ozomapf import _core
 from ozomapf.strategy.choice import Features, PlanChoice, candidates, choose, features
 from ozomapf.strategy.evaluate import derive_seed, evaluate, load_problems, plans_for, profile_toml
+from ozomapf.strategy.plot import best_text, plot_search
 from ozomapf.strategy.profile_file import StrategyFileError, split, to_toml
 from ozomapf.strategy.robustness import stronger_noises
-from ozomapf.strategy.search import confirm, search
+from ozomapf.strategy.search import SearchResult, TrialResult, confirm, search
 from ozomapf.strategy.space import DEFAULT_PARAMS, Strategy
 from ozomapf.twin.dask_runner import ThreadRunner
 
@@ -251,6 +252,21 @@ def test_confirmation_picks_the_best_confirmed_of_the_leading_trials() -> None:
     top = max(c.rate for c in result.confirmed.values())
     assert best.number in result.confirmed and result.confirmed[best.number].rate == top
     assert all(c.runs == 3 for c in result.confirmed.values())
+
+
+def test_the_plot_names_the_confirmed_best_not_the_search_leader(tmp_path: Path) -> None:
+    # Trial 0 leads the search (10/10) but trial 1 wins the confirmation (50/50 against 40/50):
+    # the profile holds trial 1, so the plot must say trial 1 (it said the leader before).
+    s = Strategy()
+    result = SearchResult(trials=[TrialResult(0, s, 10, 10), TrialResult(1, s, 9, 10), TrialResult(2, s, 3, 10)])
+    result.confirmed = {0: TrialResult(0, s, 40, 50), 1: TrialResult(1, s, 50, 50)}
+    assert result.best.number == 1
+    text = best_text(result)
+    assert text.startswith("best: trial 1, 9/10 in the search") and "50/50 confirmed" in text, text
+    unconfirmed = SearchResult(trials=result.trials)
+    assert best_text(unconfirmed).startswith("best: trial 0, 10/10") and "confirmed" not in best_text(unconfirmed)
+    plot_search(result, tmp_path / "p.png", footnote="test")
+    assert (tmp_path / "p.png").read_bytes()[:4] == b"\x89PNG"
 
 
 def test_experiment_with_a_strategy_profile_runs_its_program_and_plans(cli: Cli, tmp_path: Path) -> None:

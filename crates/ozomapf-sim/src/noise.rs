@@ -195,9 +195,9 @@ impl NoiseConfig {
 
     /// Every source on at the strengths calibrated to the paper's Table 4 and Table 2
     /// (docs/twin.md, "Calibration"; `data/default-noise.toml`): speed bias 1 % and jitter 3 %
-    /// (0.25 s), no slowing on arcs, colour misreads 0.2 %, missed intersections 0.2 %, U-turn
-    /// codes skipped 3 % and doubled 2 %, a wait on a turn leaving the robot turned 135 degrees
-    /// 15 %, start spread 0.1 s, placement 1 mm and 2 deg.
+    /// (0.25 s), no slowing on arcs, colour misreads 0.5 %, missed intersections 0.2 %, U-turn
+    /// codes skipped 0.5 % and never doubled, a wait on a turn leaving the robot turned 135
+    /// degrees 25 %, start spread 0.1 s, placement 1 mm and 2 deg.
     pub fn default_noise() -> NoiseConfig {
         NoiseConfig::default()
     }

@@ -252,7 +252,7 @@ def run_search(args: argparse.Namespace) -> int:
     plot = None if args.no_plot else Path(args.plot) if args.plot else Path(args.output).with_suffix(".png")
     if plot is not None and args.output != "-":
         try:
-            plot_search(result.trials, plot, footnote=made)
+            plot_search(result, plot, footnote=made)
         except OSError as e:
             raise CliError(f"{plot}: {e.strerror or e}") from None
         note(f"wrote {plot}")
@@ -308,7 +308,7 @@ def register(subparsers: Any) -> None:
     add_instance_options(s, instance=False)
     s.add_argument("--semantics", choices=("both", *ozomapf.SEMANTICS), default="both", help="which plans")
     s.add_argument("--trials", type=RUNS, default=60, help="strategies tried")
-    s.add_argument("--runs", type=RUNS, default=16, help="runs per plan and trial")
+    s.add_argument("--runs", type=RUNS, default=64, help="runs per plan and trial")
     s.add_argument("--seed", type=seed_int, default=0, help="seed of the sampler and of the runs")
     s.add_argument("--noise", metavar="off|default|FILE", default="default", help="the noise searched under")
     s.add_argument("--time-limit", metavar="S", type=positive_float, default=60.0, help="solver time limit (s)")
@@ -324,7 +324,7 @@ def register(subparsers: Any) -> None:
         default=5,
         help="leading trials run again on fresh seeds; the best of them wins",
     )
-    s.add_argument("--confirm-runs", type=RUNS, default=32, help="runs per plan of each confirmation")
+    s.add_argument("--confirm-runs", type=RUNS, default=100, help="runs per plan of each confirmation")
     s.add_argument("--report-runs", type=RUNS, default=32, help="runs per plan of each robustness line")
     s.add_argument("--no-report", action="store_true", help="skip the robustness report")
     s.set_defaults(run=run_search)

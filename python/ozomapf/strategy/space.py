@@ -106,7 +106,7 @@ def suggest(trial: Any) -> Strategy:
         "red_margin_mm_s": trial.suggest_float("red_margin_mm_s", 2.5, 10.0),
         "blue_margin_mm_s": trial.suggest_float("blue_margin_mm_s", 5.0, 13.0),
         "black_fraction": trial.suggest_float("black_fraction", 0.3, 0.8),
-        "speed_other_mm_s": trial.suggest_float("speed_other_mm_s", 16.0, 27.0),
+        "speed_other_mm_s": trial.suggest_float("speed_other_mm_s", 16.0, 36.0),
         "uturn_form": trial.suggest_categorical("uturn_form", list(UTURN_FORMS)),
         "uturn_period_s": trial.suggest_float("uturn_period_s", 0.03, 0.06),
         "uturn_radius_mm": trial.suggest_float("uturn_radius_mm", 5.5, 8.0),

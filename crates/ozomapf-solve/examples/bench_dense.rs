@@ -4,12 +4,13 @@
 //! both solve, their costs compared (both are optimal, so they must be equal).
 //!
 //! `cargo run --release -p ozomapf-solve --example bench_dense -- [--count 200] [--seed 1]
-//!  [--time-limit 10] [--solvers sat,cbs,auto] [--rows]`
+//!  [--time-limit 10] [--solvers sat,sat-bottom-up,cbs,auto] [--rows]`
 //!
 //! Prints a summary per solver and semantics (solved, median and largest time of the solved, and
 //! the median over all instances with an unsolved one counted at the limit) and, with `--rows`,
-//! one line per instance (title, free tiles, agents, semantics, time and cost per solver).
-//! `ONLY=TEXT` keeps the instances whose title contains TEXT.
+//! one line per instance (title, free tiles, agents, semantics, time and cost per solver, or
+//! `>=B` with the lower bound B proven when unsolved).
+//! `ONLY=TEXT` keeps the instances whose title contains TEXT, `SEMANTICS=standard|m2u` one semantics.
 
 use ozomapf_core::{validate, Instance, Semantics};
 use ozomapf_solve::generate::dense::dense_instances;
@@ -24,15 +25,21 @@ fn main() {
     }
 }
 
-/// (seconds, validated cost) or None when the solver gave no plan by the limit.
-fn run_one(solver: &str, inst: &Instance, semantics: Semantics, limit: Duration) -> Result<(f64, Option<u64>), String> {
+/// (seconds, validated cost or None when the solver gave no plan by the limit, the lower bound
+/// proven).
+type Run = (f64, Option<u64>, u64);
+
+fn run_one(solver: &str, inst: &Instance, semantics: Semantics, limit: Duration) -> Result<Run, String> {
     let opts = SolveOptions { semantics, time_limit: Some(limit), seed: 0 };
     let started = Instant::now();
     let out = match solver {
         "sat" => ozomapf_solve::sat::solve(inst, &opts, &SatConfig::default()),
+        "sat-bottom-up" => {
+            ozomapf_solve::sat::solve(inst, &opts, &SatConfig { core_guided: false, ..SatConfig::default() })
+        }
         "cbs" => ozomapf_solve::solve(inst, &opts),
         "auto" => ozomapf_solve::auto::solve(inst, &opts, &ozomapf_solve::CbsConfig::default()),
-        other => return Err(format!("unknown solver '{other}' (expected sat, cbs or auto)")),
+        other => return Err(format!("unknown solver '{other}' (expected sat, sat-bottom-up, cbs or auto)")),
     };
     let t = started.elapsed().as_secs_f64();
     match out {
@@ -42,9 +49,9 @@ fn run_one(solver: &str, inst: &Instance, semantics: Semantics, limit: Duration)
             if costs.sum_of_costs != cost {
                 return Err(format!("{solver} on {}: stated {cost}, validator {}", inst.title, costs.sum_of_costs));
             }
-            Ok((t, Some(cost)))
+            Ok((t, Some(cost), cost))
         }
-        SolveOutcome::NoPlan { .. } => Ok((t, None)),
+        SolveOutcome::NoPlan { stats, .. } => Ok((t, None, stats.lower_bound)),
     }
 }
 
@@ -81,7 +88,11 @@ fn run() -> Result<(), String> {
     if let Ok(only) = std::env::var("ONLY") {
         family.retain(|i| i.title.contains(&only));
     }
+    let only_semantics = std::env::var("SEMANTICS").ok();
     for semantics in Semantics::ALL {
+        if only_semantics.as_ref().is_some_and(|s| *s != semantics.to_string()) {
+            continue;
+        }
         let mut times: Vec<Vec<f64>> = vec![Vec::new(); solvers.len()];
         let mut all: Vec<Vec<f64>> = vec![Vec::new(); solvers.len()];
         let mut mismatches = 0;
@@ -90,13 +101,13 @@ fn run() -> Result<(), String> {
                 format!("{:28} {:>4} {:>3} {:8}", inst.title, inst.grid.num_free(), inst.agents.len(), semantics);
             let mut costs = Vec::new();
             for (s, solver) in solvers.iter().enumerate() {
-                let (t, cost) = run_one(solver, inst, semantics, limit)?;
+                let (t, cost, bound) = run_one(solver, inst, semantics, limit)?;
                 if let Some(c) = cost {
                     times[s].push(t);
                     costs.push(c);
                 }
                 all[s].push(if cost.is_some() { t } else { limit_s });
-                let c = cost.map_or("-".to_string(), |c| c.to_string());
+                let c = cost.map_or(format!(">={bound}"), |c| c.to_string());
                 line += &format!(" {solver} {t:8.4} {c:>5}");
             }
             if costs.windows(2).any(|w| w[0] != w[1]) {

@@ -13,8 +13,8 @@ use ozomapf_solve::{CbsConfig, SolveOptions, SolveOutcome};
 fn the_dense_family_is_solved_optimally_by_sat_against_brute_force_and_cbs() {
     let family = dense_instances(1, 200);
     let (mut solved, mut by_brute_force, mut by_cbs) = (0, 0, 0);
-    // A bound budget keeps the debug build's run short (the benchmark solves all of them).
-    let sat_config = SatConfig { bound_limit: Some(6), ..SatConfig::default() };
+    // A budget of SAT calls keeps the run short (the benchmark solves all of them).
+    let sat_config = SatConfig { bound_limit: Some(40), ..SatConfig::default() };
     let cbs_config = CbsConfig { node_limit: Some(300), ..CbsConfig::default() };
     for (n, inst) in family.iter().enumerate().filter(|(n, _)| n % 3 == 0) {
         let semantics = Semantics::ALL[n % 2];
@@ -38,9 +38,8 @@ fn the_dense_family_is_solved_optimally_by_sat_against_brute_force_and_cbs() {
             assert_eq!(cost, c, "{} {semantics}: cbs {c}, sat {cost}", inst.title);
             by_cbs += 1;
         }
-        let small = inst.grid.num_free() <= ozomapf_solve::auto::SAT_MAX_FREE_TILES;
-        let expected = if small { Choice::CbsThenSat } else { Choice::Cbs };
-        assert_eq!(choose(inst, &CbsConfig::default()), expected, "{}", inst.title);
+        // Every map of the family has at most 64 free tiles, and 3 or more agents.
+        assert_eq!(choose(inst, &CbsConfig::default()), Choice::CbsThenSat, "{}", inst.title);
     }
     eprintln!("{solved} solved, {by_brute_force} against the brute force, {by_cbs} against CBS");
     assert!(solved >= 40 && by_brute_force >= 6 && by_cbs >= 30, "{solved} / {by_brute_force} / {by_cbs}");
@@ -54,11 +53,11 @@ fn auto_picks_cbs_for_large_maps_and_other_objectives() {
     let robust = CbsConfig { k_robust: 1, ..CbsConfig::default() };
     assert_eq!(choose(inst, &robust), Choice::Cbs);
     let mut large = inst.clone();
-    large.grid = ozomapf_core::Grid::open(11, 10);
+    large.grid = ozomapf_core::Grid::open(9, 8);
     assert_eq!(choose(&large, &CbsConfig::default()), Choice::Cbs);
     let opts = SolveOptions::default();
     let SolveOutcome::Solved { plan, .. } = ozomapf_solve::auto::solve(&large, &opts, &CbsConfig::default()) else {
-        panic!("open 11x10")
+        panic!("open 9x8")
     };
     assert_eq!(plan.solver.expect("info").name, "cbs");
 }

@@ -1,5 +1,5 @@
-//! `--solver sat` (MDD-SAT): optimal against the brute force on random small instances in both
-//! semantics, equal to CBS on the paper's and the prototype maps, "no plan" with a reason for
+//! `--solver sat` (MDD-SAT, core-guided and bottom-up): optimal against the brute force on random
+//! small instances in both semantics, equal to CBS on the paper's and the prototype maps, "no plan" with a reason for
 //! unreachable goals, instances without a plan, a spent memory budget; every plan through the
 //! validator.
 
@@ -8,7 +8,7 @@ mod common;
 use common::{random_instance, read_ozomap, Rng};
 use ozomapf_core::{validate, Agent, Cell, Grid, Instance, Semantics};
 use ozomapf_solve::brute_force::{optimal_cost, BruteForce};
-use ozomapf_solve::sat::{solve, SatConfig};
+use ozomapf_solve::sat::{solve, solve_core_guided, SatConfig};
 use ozomapf_solve::{NoPlanReason, SolveOptions, SolveOutcome};
 
 /// Checks a SAT plan against the validator; returns its cost.
@@ -39,6 +39,11 @@ fn bounded(n: u32) -> SatConfig {
     SatConfig { bound_limit: Some(n), ..SatConfig::default() }
 }
 
+/// The bottom-up search over a global bound (the default is core-guided).
+fn bottom_up() -> SatConfig {
+    SatConfig { core_guided: false, ..SatConfig::default() }
+}
+
 #[test]
 fn random_small_instances_match_the_brute_force_in_both_semantics() {
     let mut rng = Rng::new(1515);
@@ -50,12 +55,15 @@ fn random_small_instances_match_the_brute_force_in_both_semantics() {
         match optimal_cost(&inst, semantics, 40_000) {
             BruteForce::Optimal(best) => {
                 assert_eq!(check(&inst, semantics, &solve(&inst, &opts, &SatConfig::default())), best, "{inst:?}");
+                assert_eq!(check(&inst, semantics, &solve(&inst, &opts, &bottom_up())), best, "{inst:?}");
                 optimal += 1;
             }
             BruteForce::Infeasible => {
                 // Either an unreachable goal (found at once) or no joint plan: the bound rises.
-                let out = solve(&inst, &opts, &bounded(4));
-                assert!(matches!(out, SolveOutcome::NoPlan { .. }), "{semantics} {inst:?}: {out:?}");
+                for config in [bounded(4), SatConfig { core_guided: false, ..bounded(4) }] {
+                    let out = solve(&inst, &opts, &config);
+                    assert!(matches!(out, SolveOutcome::NoPlan { .. }), "{semantics} {inst:?}: {out:?}");
+                }
                 infeasible += 1;
             }
             BruteForce::TooLarge => {}
@@ -77,6 +85,7 @@ fn every_built_in_map_costs_what_cbs_proves_in_both_semantics() {
             let sat = check(&inst, semantics, &solve(&inst, &opts, &SatConfig::default()));
             let SolveOutcome::Solved { cost, .. } = ozomapf_solve::solve(&inst, &opts) else { panic!("cbs {name}") };
             assert_eq!(sat, cost, "{name} {semantics}");
+            assert_eq!(check(&inst, semantics, &solve(&inst, &opts, &bottom_up())), cost, "{name} {semantics}");
         }
     }
 }
@@ -104,7 +113,7 @@ fn a_swap_in_a_corridor_stops_at_the_bound_budget_with_its_bound() {
     let inst = Instance { title: "swap".into(), grid, agents };
     for semantics in Semantics::ALL {
         let opts = SolveOptions { semantics, ..SolveOptions::default() };
-        let out = solve(&inst, &opts, &bounded(5));
+        let out = solve(&inst, &opts, &SatConfig { core_guided: false, ..bounded(5) });
         let SolveOutcome::NoPlan { reason: NoPlanReason::TimeLimit { lower_bound }, stats } = out else {
             panic!("{out:?}")
         };
@@ -118,7 +127,7 @@ fn a_swap_in_a_corridor_stops_at_the_bound_budget_with_its_bound() {
 fn a_spent_memory_budget_is_reported_as_the_memory_limit() {
     let text = MAPS[0].1;
     let inst = read_ozomap("8x3_6a_swap", text);
-    let config = SatConfig { memory_limit_mib: Some(0), ..SatConfig::default() };
+    let config = SatConfig { memory_limit_mib: Some(0), ..bottom_up() };
     let out = solve(&inst, &SolveOptions::default(), &config);
     assert!(matches!(out, SolveOutcome::NoPlan { reason: NoPlanReason::MemoryLimit { .. }, .. }), "{out:?}");
 }
@@ -135,7 +144,7 @@ fn a_lower_bound_proven_elsewhere_starts_the_bounds_there_and_keeps_the_optimum(
         let semantics = Semantics::ALL[case % 2];
         let opts = SolveOptions { semantics, time_limit: None, seed: 0 };
         let BruteForce::Optimal(best) = optimal_cost(&inst, semantics, 40_000) else { continue };
-        let with = |lower_bound| SatConfig { lower_bound: Some(lower_bound), ..SatConfig::default() };
+        let with = |lower_bound| SatConfig { lower_bound: Some(lower_bound), ..bottom_up() };
         let at_optimum = solve(&inst, &opts, &with(best));
         assert_eq!(check(&inst, semantics, &at_optimum), best, "{semantics} {inst:?}");
         let SolveOutcome::Solved { stats, .. } = &at_optimum else { unreachable!("checked") };
@@ -159,7 +168,62 @@ fn a_lower_bound_proven_elsewhere_starts_the_bounds_there_and_keeps_the_optimum(
 
 /// The sum of the agents' distances (the bound SAT starts at without one given).
 fn optimal_sum_of_distances(inst: &Instance) -> u64 {
-    let out = solve(inst, &SolveOptions::default(), &SatConfig { bound_limit: Some(0), ..SatConfig::default() });
+    let out = solve(inst, &SolveOptions::default(), &SatConfig { bound_limit: Some(0), ..bottom_up() });
     let SolveOutcome::NoPlan { reason: NoPlanReason::TimeLimit { lower_bound }, .. } = out else { panic!("{out:?}") };
     lower_bound
+}
+
+#[test]
+fn the_core_guided_search_matches_the_brute_force_whatever_its_first_horizon() {
+    // Core-guided (OLL) lower bounding over MDD-SAT formulas without a global bound: optimal on
+    // random small instances in both semantics, from the stages (no upper bound), from a horizon
+    // of no delay at all (an "upper bound" of the sum of distances: the horizon must grow or be
+    // rebuilt from the cost of the first model) and from CBS's lower bound after a few nodes.
+    let mut rng = Rng::new(1517);
+    let (mut checked, mut above_distances) = (0, 0);
+    for case in 0..160 {
+        let inst = random_instance(&mut rng, 5);
+        let semantics = Semantics::ALL[case % 2];
+        let opts = SolveOptions { semantics, time_limit: None, seed: 0 };
+        let BruteForce::Optimal(best) = optimal_cost(&inst, semantics, 40_000) else { continue };
+        let sum_of_distances = optimal_sum_of_distances(&inst);
+        above_distances += usize::from(best > sum_of_distances);
+        let core = |config: SatConfig| check(&inst, semantics, &solve_core_guided(&inst, &opts, &config));
+        assert_eq!(core(SatConfig::default()), best, "{semantics} {inst:?}");
+        let tight = SatConfig { upper_bound: Some(sum_of_distances), ..SatConfig::default() };
+        assert_eq!(core(tight), best, "{semantics} {inst:?}");
+        let cbs = ozomapf_solve::CbsConfig { node_limit: Some(3), ..ozomapf_solve::CbsConfig::default() };
+        let cbs_bound = match ozomapf_solve::solve_with(&inst, &opts, &cbs) {
+            SolveOutcome::NoPlan { reason: NoPlanReason::TimeLimit { lower_bound }, .. } => lower_bound,
+            SolveOutcome::Solved { cost, .. } => cost,
+            other => panic!("{semantics} {inst:?}: {other:?}"),
+        };
+        assert_eq!(core(SatConfig { lower_bound: Some(cbs_bound), ..SatConfig::default() }), best);
+        checked += 1;
+    }
+    assert!(checked >= 90 && above_distances >= 20, "{checked} checked, {above_distances} above the distances");
+}
+
+#[test]
+fn the_core_guided_search_reports_its_bound_at_the_call_budget() {
+    // Two agents swapping in a corridor have no plan: the cores raise the bound until the budget
+    // of SAT calls; the bound stays sound (no plan has a cost below it: there is none).
+    let grid = Grid::open(3, 1);
+    let agents = vec![
+        Agent { name: "a".into(), start: Cell::new(0, 0), goal: Cell::new(2, 0) },
+        Agent { name: "b".into(), start: Cell::new(2, 0), goal: Cell::new(0, 0) },
+    ];
+    let inst = Instance { title: "swap".into(), grid, agents };
+    for semantics in Semantics::ALL {
+        let opts = SolveOptions { semantics, ..SolveOptions::default() };
+        let out = solve_core_guided(&inst, &opts, &bounded(12));
+        let SolveOutcome::NoPlan { reason: NoPlanReason::TimeLimit { lower_bound }, stats } = out else {
+            panic!("{out:?}")
+        };
+        assert!(lower_bound > 4, "some bound above the distances proven: {lower_bound}");
+        assert!(stats.expanded >= 12, "{}", stats.expanded);
+    }
+    let config = SatConfig { memory_limit_mib: Some(0), ..SatConfig::default() };
+    let out = solve_core_guided(&read_ozomap("8x3_6a_swap", MAPS[0].1), &SolveOptions::default(), &config);
+    assert!(matches!(out, SolveOutcome::NoPlan { reason: NoPlanReason::MemoryLimit { .. }, .. }), "{out:?}");
 }

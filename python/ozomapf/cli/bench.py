@@ -103,7 +103,8 @@ def add_solver_options(p: argparse.ArgumentParser, default_solver: str = "cbs") 
         "--solver",
         choices=sorted([*SOLVERS, "lacam", "sat", "auto"]),
         default=default_solver,
-        help=f"auto: CBS, and on maps of at most 28 free tiles with 3 or more agents CBS for 1000 nodes then MDD-SAT "
+        help=f"auto: CBS, and on maps of at most 64 free tiles with 3 or more agents CBS for 1000 (up to 28 free "
+        "tiles) or 50000 nodes then core-guided MDD-SAT "
         "(always CBS for other objectives, K or W; docs/solvers.md); cbs: CBS with the CG heuristic, target, "
         "rectangle and corridor reasoning; cbs-wdg: with the WDG heuristic; icbs: plain ICBS (no heuristic, no "
         "target, rectangle or corridor reasoning); sat: MDD-SAT, optimal, for small dense maps; lacam: anytime "

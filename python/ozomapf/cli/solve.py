@@ -46,8 +46,8 @@ def register(subparsers: Any) -> None:
         subparsers,
         "solve",
         help="find an optimal plan (minimum sum of costs) for an instance",
-        description="Finds an optimal plan (minimum sum of costs) with conflict-based search or, on maps of at most 28 "
-        "free tiles with three or more robots where CBS does not finish at once, MDD-SAT (--solver auto, the default), "
+        description="Finds an optimal plan (minimum sum of costs) with conflict-based search or, on maps of at most 64 "
+        "free tiles with three or more robots where CBS does not finish soon, MDD-SAT (--solver auto, the default), "
         "validates it, and "
         "writes it to stdout or -o FILE; a one-line summary goes to stderr. When no plan is found nothing is "
         "written and the command exits 1 with the reason.",

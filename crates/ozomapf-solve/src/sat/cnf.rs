@@ -42,7 +42,10 @@ pub const BYTES_PER_VARIABLE: u64 = 96;
 impl Cnf {
     pub fn new(deadline: Option<Instant>) -> Cnf {
         let cb = Deadline { at: deadline, calls: Cell::new(0), hit: Cell::new(false) };
-        Cnf { solver: batsat::Solver::new(SolverOpts::default(), cb), literals: 0, clauses: 0 }
+        // Geometric restarts (x1.5) rather than Luby's: on the dense family's hardest instances
+        // the cores came faster in each of five side-by-side runs (docs/solvers.md).
+        let opts = SolverOpts { luby_restart: false, restart_inc: 1.5, ..SolverOpts::default() };
+        Cnf { solver: batsat::Solver::new(opts, cb), literals: 0, clauses: 0 }
     }
 
     pub fn new_lit(&mut self) -> Lit {
@@ -59,6 +62,18 @@ impl Cnf {
     /// The estimated bytes of the formula and the solver's state.
     pub fn bytes(&self) -> u64 {
         self.literals * BYTES_PER_LITERAL + self.solver.num_vars() as u64 * BYTES_PER_VARIABLE
+    }
+
+    /// While building: stops when the memory estimate passes `byte_limit` or the deadline has
+    /// passed.
+    pub fn within(&self, byte_limit: u64) -> Result<(), super::encode::OverBudget> {
+        if self.bytes() > byte_limit {
+            return Err(super::encode::OverBudget::Memory);
+        }
+        if self.solver.cb().at.is_some_and(|at| Instant::now() >= at) {
+            return Err(super::encode::OverBudget::Time);
+        }
+        Ok(())
     }
 
     /// Solves under `assumptions`: `Some(true)` satisfiable, `Some(false)` not, `None` stopped

@@ -60,8 +60,23 @@ pub struct Encoding {
     pub delta_max: u32,
 }
 
-/// Stopped while building: the memory estimate reached `byte_limit`.
-pub struct OverBudget;
+/// Why building stopped.
+pub enum OverBudget {
+    /// The memory estimate reached `byte_limit`.
+    Memory,
+    /// The deadline passed.
+    Time,
+}
+
+impl OverBudget {
+    /// The reason a solve stopped here reports, with the bound proven so far.
+    pub fn reason(&self, lower_bound: u64) -> crate::outcome::NoPlanReason {
+        match self {
+            OverBudget::Memory => crate::outcome::NoPlanReason::MemoryLimit { lower_bound },
+            OverBudget::Time => crate::outcome::NoPlanReason::TimeLimit { lower_bound },
+        }
+    }
+}
 
 impl Problem<'_> {
     fn distance(&self, i: usize) -> u32 {
@@ -82,8 +97,9 @@ impl Problem<'_> {
     }
 
     /// Builds the formula for `delta` into a fresh solver (deadline `cnf`'s), or stops when the
-    /// memory estimate passes `byte_limit`.
-    pub fn encode(&self, delta: u32, mut cnf: Cnf, byte_limit: u64) -> Result<Encoding, OverBudget> {
+    /// memory estimate passes `byte_limit`. With `global`, the counter over all delays for
+    /// [`Encoding::solve`]; without, the delays alone (the core-guided search, [`super::oll`]).
+    pub fn encode(&self, delta: u32, mut cnf: Cnf, byte_limit: u64, global: bool) -> Result<Encoding, OverBudget> {
         let k = self.starts.len();
         let horizon: Vec<u32> = (0..k).map(|i| self.distance(i) + delta).collect();
         let t_max = horizon.iter().copied().max().unwrap_or(0);
@@ -115,6 +131,15 @@ impl Problem<'_> {
                         c.extend(self.neighbours[v as usize].iter().filter_map(|&u| lookup(next, u)));
                         cnf.clause(&c);
                     }
+                    // Implied, said outright for propagation: every vertex at t + 1 is reached from
+                    // itself or a neighbour at t, and each time has a vertex.
+                    for &(u, y) in next {
+                        let mut c = vec![!y];
+                        c.extend(lookup(here, u));
+                        c.extend(self.neighbours[u as usize].iter().filter_map(|&v| lookup(here, v)));
+                        cnf.clause(&c);
+                    }
+                    cnf.clause(&xs);
                 }
             }
             // Cost: c(i, t) for d_i <= t < H_i, falling in t.
@@ -134,12 +159,10 @@ impl Problem<'_> {
             }
             mine.reverse();
             delays.push(mine);
-            if cnf.bytes() > byte_limit {
-                return Err(OverBudget);
-            }
+            cnf.within(byte_limit)?;
         }
         // "At least j + 1 delays" for j <= Δ; the bound is assumed per query.
-        let at_least = counter(&mut cnf, &costs, delta as usize + 1);
+        let at_least = if global { counter(&mut cnf, &costs, delta as usize + 1) } else { Vec::new() };
         // Per (v, t): the agents that may be there.
         for t in 0..=t_max as usize {
             let mut at: HashMap<VertexId, Vec<Lit>> = HashMap::new();
@@ -160,9 +183,7 @@ impl Problem<'_> {
                 Semantics::Standard => self.no_swaps(&mut cnf, &layers, t, &lookup),
                 Semantics::M2u => self.enter_free(&mut cnf, &layers, t, &at, &lookup),
             }
-            if cnf.bytes() > byte_limit {
-                return Err(OverBudget);
-            }
+            cnf.within(byte_limit)?;
         }
         Ok(Encoding { cnf, layers, at_least, delays, delta_max: delta })
     }
@@ -253,6 +274,11 @@ impl Encoding {
                 p
             })
             .collect()
+    }
+
+    /// Per agent, its delay variables c(i, d_i + j), j = 0, 1, .. (each implies the one before).
+    pub fn delays(&self) -> &[Vec<Lit>] {
+        &self.delays
     }
 
     pub fn variables(&self) -> u64 {

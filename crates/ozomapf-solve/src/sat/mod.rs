@@ -1,27 +1,37 @@
-//! An optimal solver for small dense instances: MDD-SAT (Surynek, Felner, Stern and Boyarski
-//! 2016, ECAI), the sum of costs bounded by a cardinality constraint, the bound raised one at a
-//! time from the sum of the agents' distances (or from a lower bound proven elsewhere,
-//! [`SatConfig::lower_bound`]) until the formula is satisfiable (`--solver sat`).
+//! An optimal solver for small dense instances (`--solver sat`, and `auto`'s second stage):
+//! MDD-SAT (Surynek, Felner, Stern and Boyarski 2016, ECAI), every agent's time-expanded MDD and
+//! the conflicts of the semantics as a formula, the sum of costs minimised over the per-agent
+//! delay variables, in one of two ways ([`SatConfig::core_guided`]):
+//!
+//! - core-guided (the default, [`solve_core_guided`]): OLL lower bounding ([`oll`]) over a
+//!   formula of a fixed horizon, each unsatisfiable core of the delay assumptions raising the
+//!   bound by one, relaxed by a totalizer (rustsat's, through [`glue`]); the horizon grows in
+//!   stages and is rebuilt once from the cost of a model that lies beyond it;
+//! - bottom-up ([`solve_bottom_up`]): a global cardinality bound on all delays raised one at a
+//!   time from the sum of the agents' distances (or from a lower bound proven elsewhere,
+//!   [`SatConfig::lower_bound`]) until the formula is satisfiable.
 //!
 //! Where CBS struggles (nearly every pair of agents conflicts, so its constraint tree explodes),
-//! a SAT solver reasons about all agents at once: [`encode`] builds the time-expanded MDDs of the
-//! agents and their conflicts as clauses ([`card`] for the counters), [`cnf`] wraps the SAT
-//! solver (batsat, a MiniSat in Rust) with the deadline and the memory estimate. The first
-//! satisfiable bound LB + Δ is the optimal sum of costs, for standard and m2u semantics alike.
+//! a SAT solver reasons about all agents at once: [`encode`] builds the formula ([`card`] for the
+//! counters), [`cnf`] wraps the SAT solver (batsat, a MiniSat in Rust) with the deadline and the
+//! memory estimate. Both are optimal for standard and m2u semantics alike.
 //!
 //! It reports what CBS does: [`SolveOutcome::Solved`] with the plan (solver `sat`), or
 //! [`SolveOutcome::NoPlan`] with [`NoPlanReason::Infeasible`] (an agent that cannot reach its
 //! goal, or an instance that is not well formed), [`NoPlanReason::TimeLimit`] or
 //! [`NoPlanReason::MemoryLimit`] (the formula's estimate, [`cnf::BYTES_PER_LITERAL`], reached the
-//! budget) with the bound proven so far (every Δ below the current one is unsatisfiable). Stats:
-//! `expanded` counts the bounds tried, `generated` the SAT solver's conflicts; the plan's solver
-//! stats add `variables` and `clauses` of the last formula. An instance with no plan although
-//! every agent can reach its goal (two agents that must swap in a corridor) raises the bound until
-//! the time limit, as CBS searches until it. Deterministic: no randomness, the seed is unused.
+//! budget) with the bound proven so far. Stats: `expanded` counts the SAT calls (bottom-up: the
+//! bounds tried), `generated` the SAT solver's conflicts; the plan's solver stats add `delta`
+//! (its cost above the sum of distances), `variables` and `clauses` of the last formula. An
+//! instance with no plan although every agent can reach its goal (two agents that must swap in a
+//! corridor) raises the bound until the time limit, as CBS searches until it. Deterministic: no
+//! randomness, the seed is unused.
 
 pub mod card;
 pub mod cnf;
 pub mod encode;
+pub mod glue;
+pub mod oll;
 
 use crate::outcome::{NoPlanReason, SolveOptions, SolveOutcome, SolveStats};
 use ozomapf_core::{Instance, VertexId};
@@ -32,23 +42,129 @@ use std::time::Instant;
 pub struct SatConfig {
     /// Budget for the formula and the SAT solver's state, MiB (`None`: none).
     pub memory_limit_mib: Option<u64>,
-    /// A budget of bounds: after trying LB, LB + 1, .., LB + n − 1 the solve stops as at the
-    /// time limit (the same point on every machine; the tests of instances with no plan use it).
-    /// `None` (the default): none.
+    /// A budget of SAT calls (bottom-up: of bounds, after trying LB, LB + 1, .., LB + n − 1):
+    /// the solve stops as at the time limit (the same point on every machine; the tests of
+    /// instances with no plan use it). `None` (the default): none.
     pub bound_limit: Option<u32>,
     /// A lower bound on the optimal sum of costs proven elsewhere (CBS's, in `auto`): the bounds
-    /// below it are not asked (`None` or anything below the sum of distances: start there).
+    /// below it are not asked, and the core-guided search sizes its first horizon by it (`None`
+    /// or anything below the sum of distances: start there).
     pub lower_bound: Option<u64>,
+    /// The cost the core-guided search ([`solve_core_guided`]) sizes its first horizon for: a
+    /// valid plan's cost puts every optimal plan in one formula; any other value is sound too
+    /// (the horizon then grows). `None`: from the lower bound ([`next_stage`]).
+    pub upper_bound: Option<u64>,
+    /// Core-guided lower bounding ([`solve_core_guided`], the default) or the bottom-up search
+    /// over a global bound ([`solve_bottom_up`]).
+    pub core_guided: bool,
 }
 
 impl Default for SatConfig {
     fn default() -> Self {
-        SatConfig { memory_limit_mib: Some(crate::DEFAULT_MEMORY_LIMIT_MIB), bound_limit: None, lower_bound: None }
+        SatConfig {
+            memory_limit_mib: Some(crate::DEFAULT_MEMORY_LIMIT_MIB),
+            bound_limit: None,
+            lower_bound: None,
+            upper_bound: None,
+            core_guided: true,
+        }
     }
 }
 
-/// Solves `instance` optimally in sum of costs under `opts.semantics` by MDD-SAT.
+/// An instance checked and measured for the encoding.
+struct Setup {
+    neighbours: Vec<Vec<VertexId>>,
+    starts: Vec<VertexId>,
+    goals: Vec<VertexId>,
+    from_start: Vec<Vec<u32>>,
+    to_goal: Vec<Vec<u32>>,
+    sum_of_distances: u64,
+}
+
+impl Setup {
+    /// The instance's graph and distances, or why it has no plan.
+    fn new(instance: &Instance) -> Result<Setup, NoPlanReason> {
+        if let Err((agent, problem)) = instance.check() {
+            return Err(NoPlanReason::Infeasible { agent, message: problem.to_string() });
+        }
+        let grid = &instance.grid;
+        let vertex = |c| grid.vertex(c).expect("checked: on the map");
+        let starts: Vec<VertexId> = instance.agents.iter().map(|a| vertex(a.start)).collect();
+        let goals: Vec<VertexId> = instance.agents.iter().map(|a| vertex(a.goal)).collect();
+        let neighbours: Vec<Vec<VertexId>> =
+            (0..grid.num_tiles() as VertexId).map(|v| grid.neighbours(v).collect()).collect();
+        let from_start: Vec<Vec<u32>> = starts.iter().map(|&s| grid.bfs_distances(s)).collect();
+        let to_goal: Vec<Vec<u32>> = goals.iter().map(|&g| grid.bfs_distances(g)).collect();
+        let mut sum_of_distances = 0;
+        for (i, a) in instance.agents.iter().enumerate() {
+            let d = from_start[i][goals[i] as usize];
+            if d == u32::MAX {
+                let message = format!("agent '{}' cannot reach its goal {} from its start {}", a.name, a.goal, a.start);
+                return Err(NoPlanReason::Infeasible { agent: i, message });
+            }
+            sum_of_distances += d as u64;
+        }
+        Ok(Setup { neighbours, starts, goals, from_start, to_goal, sum_of_distances })
+    }
+
+    fn problem(&self, semantics: ozomapf_core::Semantics) -> encode::Problem<'_> {
+        encode::Problem {
+            neighbours: &self.neighbours,
+            starts: &self.starts,
+            goals: &self.goals,
+            from_start: &self.from_start,
+            to_goal: &self.to_goal,
+            semantics,
+        }
+    }
+}
+
+/// The outcome of a model of `enc`: its plan, validated by construction (solver `sat`).
+fn solved(
+    instance: &Instance,
+    opts: &SolveOptions,
+    enc: &encode::Encoding,
+    mut stats: SolveStats,
+    started: Instant,
+    extra: &[(&str, u64)],
+) -> SolveOutcome {
+    let paths = enc.paths();
+    let cost: u64 = paths.iter().map(|p| p.len() as u64 - 1).sum();
+    debug_assert_eq!(cost, stats.lower_bound, "the optimum meets the lower bound exactly");
+    stats.lower_bound = cost;
+    stats.time_s = started.elapsed().as_secs_f64();
+    let mut json = crate::cbs::search_stats_json(&stats);
+    for (k, v) in extra {
+        json.insert((*k).into(), (*v).into());
+    }
+    json.insert("variables".into(), enc.variables().into());
+    json.insert("clauses".into(), enc.cnf.clauses.into());
+    let config = crate::CbsConfig::default();
+    let info = crate::cbs::PlanInfo {
+        semantics: opts.semantics,
+        config: &config,
+        solver: "sat",
+        seed: opts.seed,
+        stats: json,
+    };
+    let plan = crate::cbs::make_plan(instance, &paths, |v| v, None, info);
+    SolveOutcome::Solved { plan, cost, stats }
+}
+
+/// Solves `instance` optimally in sum of costs under `opts.semantics` by MDD-SAT, core-guided
+/// or bottom-up as `config.core_guided` says.
 pub fn solve(instance: &Instance, opts: &SolveOptions, config: &SatConfig) -> SolveOutcome {
+    if config.core_guided {
+        solve_core_guided(instance, opts, config)
+    } else {
+        solve_bottom_up(instance, opts, config)
+    }
+}
+
+/// MDD-SAT bottom-up: the global bound on the sum of costs raised by one from the lower bound
+/// until the formula is satisfiable (`expanded` counts the bounds asked, `bound_limit` bounds
+/// them).
+pub fn solve_bottom_up(instance: &Instance, opts: &SolveOptions, config: &SatConfig) -> SolveOutcome {
     let started = Instant::now();
     let deadline = opts.time_limit.map(|d| started + d);
     let mut stats = SolveStats::default();
@@ -56,38 +172,16 @@ pub fn solve(instance: &Instance, opts: &SolveOptions, config: &SatConfig) -> So
         stats.time_s = started.elapsed().as_secs_f64();
         SolveOutcome::NoPlan { reason, stats }
     };
-    if let Err((agent, problem)) = instance.check() {
-        return finish(stats, NoPlanReason::Infeasible { agent, message: problem.to_string() });
-    }
-    let grid = &instance.grid;
-    let vertex = |c| grid.vertex(c).expect("checked: on the map");
-    let starts: Vec<VertexId> = instance.agents.iter().map(|a| vertex(a.start)).collect();
-    let goals: Vec<VertexId> = instance.agents.iter().map(|a| vertex(a.goal)).collect();
-    let neighbours: Vec<Vec<VertexId>> =
-        (0..grid.num_tiles() as VertexId).map(|v| grid.neighbours(v).collect()).collect();
-    let from_start: Vec<Vec<u32>> = starts.iter().map(|&s| grid.bfs_distances(s)).collect();
-    let to_goal: Vec<Vec<u32>> = goals.iter().map(|&g| grid.bfs_distances(g)).collect();
-    for (i, a) in instance.agents.iter().enumerate() {
-        let d = from_start[i][goals[i] as usize];
-        if d == u32::MAX {
-            let message = format!("agent '{}' cannot reach its goal {} from its start {}", a.name, a.goal, a.start);
-            return finish(stats, NoPlanReason::Infeasible { agent: i, message });
-        }
-        stats.lower_bound += d as u64;
-    }
-    let problem = encode::Problem {
-        neighbours: &neighbours,
-        starts: &starts,
-        goals: &goals,
-        from_start: &from_start,
-        to_goal: &to_goal,
-        semantics: opts.semantics,
+    let setup = match Setup::new(instance) {
+        Ok(s) => s,
+        Err(reason) => return finish(stats, reason),
     };
+    let problem = setup.problem(opts.semantics);
     let byte_limit = config.memory_limit_mib.map_or(u64::MAX, |m| m << 20);
-    let sum_of_distances = stats.lower_bound;
+    let sum_of_distances = setup.sum_of_distances;
     // Every bound below a proven lower bound is unsatisfiable: start at it.
     let mut delta = config.lower_bound.map_or(0, |lb| lb.saturating_sub(sum_of_distances)) as u32;
-    stats.lower_bound += delta as u64;
+    stats.lower_bound = sum_of_distances + delta as u64;
     let mut enc: Option<encode::Encoding> = None;
     loop {
         if deadline.is_some_and(|d| Instant::now() >= d)
@@ -98,12 +192,9 @@ pub fn solve(instance: &Instance, opts: &SolveOptions, config: &SatConfig) -> So
         }
         if enc.as_ref().is_none_or(|e| e.delta_max < delta) {
             let delta_max = next_stage(delta);
-            match problem.encode(delta_max, cnf::Cnf::new(deadline), byte_limit) {
+            match problem.encode(delta_max, cnf::Cnf::new(deadline), byte_limit, true) {
                 Ok(e) => enc = Some(e),
-                Err(encode::OverBudget) => {
-                    let lower_bound = stats.lower_bound;
-                    return finish(stats, NoPlanReason::MemoryLimit { lower_bound });
-                }
+                Err(stop) => return finish(stats.clone(), stop.reason(stats.lower_bound)),
             }
         }
         let enc = enc.as_mut().expect("built above");
@@ -120,25 +211,73 @@ pub fn solve(instance: &Instance, opts: &SolveOptions, config: &SatConfig) -> So
                 delta += 1;
                 stats.lower_bound = sum_of_distances + delta as u64;
             }
-            Some(true) => {
-                let paths = enc.paths();
-                let cost: u64 = paths.iter().map(|p| p.len() as u64 - 1).sum();
-                debug_assert_eq!(cost, stats.lower_bound, "the first satisfiable bound is met exactly");
-                stats.time_s = started.elapsed().as_secs_f64();
-                let mut json = crate::cbs::search_stats_json(&stats);
-                json.insert("delta".into(), delta.into());
-                json.insert("variables".into(), enc.variables().into());
-                json.insert("clauses".into(), enc.cnf.clauses.into());
-                let config = crate::CbsConfig::default();
-                let info = crate::cbs::PlanInfo {
-                    semantics: opts.semantics,
-                    config: &config,
-                    solver: "sat",
-                    seed: opts.seed,
-                    stats: json,
-                };
-                let plan = crate::cbs::make_plan(instance, &paths, |v| v, None, info);
-                return SolveOutcome::Solved { plan, cost, stats };
+            Some(true) => return solved(instance, opts, enc, stats, started, &[("delta", delta as u64)]),
+        }
+    }
+}
+
+/// Solves `instance` optimally in sum of costs by core-guided MaxSAT ([`oll`]) over MDD-SAT
+/// formulas without a global bound. The horizon: every agent's delay at most Δ, Δ from
+/// `config.upper_bound` (a valid plan's cost minus the sum of distances) or else from the
+/// stages of [`next_stage`] over the lower bound. Sound: within Δ the search's first model is
+/// optimal; if it costs no more than the sum of distances plus Δ, so does every optimal plan, so
+/// all of them lie within the horizon and the model is optimal overall; if it costs more, the
+/// formula is built once more with Δ its cost minus the sum of distances, which then holds every
+/// optimal plan. A horizon with no plan at all grows to its next stage.
+pub fn solve_core_guided(instance: &Instance, opts: &SolveOptions, config: &SatConfig) -> SolveOutcome {
+    let started = Instant::now();
+    let deadline = opts.time_limit.map(|d| started + d);
+    let mut stats = SolveStats::default();
+    let finish = |mut stats: SolveStats, reason: NoPlanReason| {
+        stats.time_s = started.elapsed().as_secs_f64();
+        SolveOutcome::NoPlan { reason, stats }
+    };
+    let setup = match Setup::new(instance) {
+        Ok(s) => s,
+        Err(reason) => return finish(stats, reason),
+    };
+    let problem = setup.problem(opts.semantics);
+    let byte_limit = config.memory_limit_mib.map_or(u64::MAX, |m| m << 20);
+    let sum_of_distances = setup.sum_of_distances;
+    let proven = config.lower_bound.unwrap_or(0).max(sum_of_distances);
+    stats.lower_bound = proven;
+    // The cost of a plan found (a model beyond its horizon): the next horizon holds every plan
+    // up to it, so the search keeps only those (hardening).
+    let mut known: Option<u64> = None;
+    let mut delta_max = match config.upper_bound {
+        Some(ub) if ub >= sum_of_distances => (ub - sum_of_distances) as u32,
+        _ => next_stage(2 * (proven - sum_of_distances) as u32),
+    };
+    loop {
+        let mut enc = match problem.encode(delta_max, cnf::Cnf::new(deadline), byte_limit, false) {
+            Ok(e) => e,
+            Err(stop) => return finish(stats.clone(), stop.reason(stats.lower_bound)),
+        };
+        let mut oll = oll::Oll::new(&enc);
+        oll.upper_bound = known.map(|c| c - sum_of_distances);
+        let budget = config.bound_limit.map(|n| (n as u64).saturating_sub(stats.expanded));
+        let before = enc.cnf.conflicts();
+        let answer = oll.run(&mut enc.cnf, budget, delta_max as u64);
+        stats.generated += enc.cnf.conflicts() - before;
+        stats.expanded += oll.calls;
+        // Within the horizon the delays sum to at least oll's bound; beyond it, more than Δ.
+        let within = sum_of_distances + oll.lower_bound.min(delta_max as u64 + 1);
+        stats.lower_bound = stats.lower_bound.max(within);
+        match answer {
+            oll::Answer::Stopped => {
+                let lower_bound = stats.lower_bound;
+                return finish(stats, NoPlanReason::TimeLimit { lower_bound });
+            }
+            oll::Answer::Unsat | oll::Answer::Capped => delta_max = next_stage(delta_max + 1),
+            oll::Answer::Optimal => {
+                let cost: u64 = enc.paths().iter().map(|p| p.len() as u64 - 1).sum();
+                if cost <= sum_of_distances + delta_max as u64 {
+                    stats.lower_bound = cost;
+                    let extra = [("delta", cost - sum_of_distances), ("horizon_delta", delta_max as u64)];
+                    return solved(instance, opts, &enc, stats, started, &extra);
+                }
+                delta_max = (cost - sum_of_distances) as u32;
+                known = Some(cost);
             }
         }
     }

@@ -8,7 +8,9 @@
 //! "agent i is at v at t". Clauses:
 //!
 //! - start: x(i, s_i, 0); moves: x(i, v, t) → ⋁ x(i, u, t + 1) over u = v and v's neighbours in
-//!   the MDD; at most one vertex per agent and time (so each agent has exactly one path);
+//!   the MDD; at most one vertex per agent and time (so each agent has exactly one path); implied
+//!   by these but said outright, for propagation: at least one vertex per agent and time, and
+//!   x(i, u, t + 1) → ⋁ x(i, v, t) over v = u and u's neighbours (every position is reached);
 //! - vertex conflicts: at most one agent per (v, t), agents resting at their goal included (every
 //!   agent is at its goal from H_i to T, and nobody moves after T);
 //! - standard: a swap along an edge is forbidden: m(u→v, t) ← x(i, u, t) ∧ x(i, v, t + 1) for
@@ -17,8 +19,9 @@
 //!   ¬occupied(v, t) for u ≠ v (nobody enters a vertex occupied the step before: this also rules
 //!   out following and rotations; an agent at u is not at v, so it does not block itself);
 //! - cost: c(i, t) for d_i ≤ t < H_i, "agent i's cost is more than t": ¬x(i, g_i, t) → c(i, t)
-//!   and c(i, t + 1) → c(i, t), so agent i's cost is at most d_i + #{t : c(i, t)}; and at most Δ
-//!   of all the c's are true (a sequential counter, [`super::card`]).
+//!   and c(i, t + 1) → c(i, t), so agent i's cost is at most d_i + #{t : c(i, t)}; and, for the
+//!   bottom-up search, at most Δ of all the c's are true (a sequential counter, [`super::card`];
+//!   the core-guided search, [`super::oll`], bounds the c's by assumptions instead).
 //!
 //! Soundness: the paths read off a model obey every conflict rule of the semantics (each rule is
 //! a clause over the variables on the paths), so the plan is valid with sum of costs ≤ LB + Δ.

@@ -52,7 +52,7 @@ pub struct SatConfig {
     pub lower_bound: Option<u64>,
     /// The cost the core-guided search ([`solve_core_guided`]) sizes its first horizon for: a
     /// valid plan's cost puts every optimal plan in one formula; any other value is sound too
-    /// (the horizon then grows). `None`: from the lower bound ([`next_stage`]).
+    /// (the horizon then grows). `None`: from the lower bound (`next_stage`).
     pub upper_bound: Option<u64>,
     /// Core-guided lower bounding ([`solve_core_guided`], the default) or the bottom-up search
     /// over a global bound ([`solve_bottom_up`]).
@@ -218,12 +218,15 @@ pub fn solve_bottom_up(instance: &Instance, opts: &SolveOptions, config: &SatCon
 
 /// Solves `instance` optimally in sum of costs by core-guided MaxSAT ([`oll`]) over MDD-SAT
 /// formulas without a global bound. The horizon: every agent's delay at most Δ, Δ from
-/// `config.upper_bound` (a valid plan's cost minus the sum of distances) or else from the
-/// stages of [`next_stage`] over the lower bound. Sound: within Δ the search's first model is
-/// optimal; if it costs no more than the sum of distances plus Δ, so does every optimal plan, so
-/// all of them lie within the horizon and the model is optimal overall; if it costs more, the
-/// formula is built once more with Δ its cost minus the sum of distances, which then holds every
-/// optimal plan. A horizon with no plan at all grows to its next stage.
+/// `config.upper_bound` (its excess over the sum of distances) or else from the stages
+/// (`next_stage`: 8, 24, 56, ..) above twice the lower bound's excess. Sound: a plan outside the
+/// horizon has a delay above Δ, so min(oll's bound, Δ + 1) bounds every plan, and a stage stops
+/// once its bound passes Δ (the next stage is larger). Within Δ the search's first model is
+/// optimal; if its delays sum to D ≤ Δ, every optimal plan has every delay at most D, so all of
+/// them lie within the horizon and the model is optimal overall; if D > Δ, the model is a valid
+/// plan and the formula is built once more with Δ = D, which then holds every optimal plan (its
+/// delays capped by the known cost: hardening). A horizon with no plan at all grows to its next
+/// stage.
 pub fn solve_core_guided(instance: &Instance, opts: &SolveOptions, config: &SatConfig) -> SolveOutcome {
     let started = Instant::now();
     let deadline = opts.time_limit.map(|d| started + d);

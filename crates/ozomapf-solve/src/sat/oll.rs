@@ -47,7 +47,7 @@ pub struct Oll {
     pub lower_bound: u64,
     /// SAT calls made.
     pub calls: u64,
-    /// The delay sum of a plan known to exist (hardening, [`Oll::harden`]).
+    /// The delay sum of a plan known to exist (hardening: each agent's delay capped by its bound plus the gap).
     pub upper_bound: Option<u64>,
 }
 

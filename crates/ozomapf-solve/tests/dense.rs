@@ -61,3 +61,31 @@ fn auto_picks_cbs_for_large_maps_and_other_objectives() {
     };
     assert_eq!(plan.solver.expect("info").name, "cbs");
 }
+
+#[test]
+fn auto_hands_a_stalled_cbs_over_to_the_core_guided_search_and_keeps_the_optimum() {
+    // dense-1-040 (6x6, 7 agents, standard): CBS does not finish within its 1,000 nodes, so the
+    // core-guided search answers; its cost must equal the bottom-up search's (which shares only
+    // the formula: a global bound refuted one at a time instead of cores) and lie at or above the
+    // bound CBS proved.
+    let inst = dense_instances(1, 41).pop().expect("41 instances");
+    assert!(inst.title.starts_with("dense-1-040"), "{}", inst.title);
+    let semantics = Semantics::Standard;
+    let opts = SolveOptions { semantics, time_limit: None, seed: 0 };
+    let first = CbsConfig { node_limit: Some(ozomapf_solve::auto::cbs_nodes(&inst)), ..CbsConfig::default() };
+    let SolveOutcome::NoPlan { stats: cbs, .. } = ozomapf_solve::solve_with(&inst, &opts, &first) else {
+        panic!("CBS finished within its budget: the hand-over is not exercised")
+    };
+    let SolveOutcome::Solved { plan, cost, .. } = ozomapf_solve::auto::solve(&inst, &opts, &CbsConfig::default())
+    else {
+        panic!("auto found no plan")
+    };
+    assert_eq!(plan.solver.as_ref().expect("info").name, "sat");
+    let costs = validate(&inst, &plan, semantics).unwrap_or_else(|v| panic!("auto's plan: {v}"));
+    assert_eq!(costs.sum_of_costs, cost);
+    assert!(cost >= cbs.lower_bound, "{cost} below CBS's bound {}", cbs.lower_bound);
+    let bottom_up = SatConfig { core_guided: false, ..SatConfig::default() };
+    let SolveOutcome::Solved { plan, cost: c, .. } = solve(&inst, &opts, &bottom_up) else { panic!("bottom-up") };
+    validate(&inst, &plan, semantics).unwrap_or_else(|v| panic!("bottom-up plan: {v}"));
+    assert_eq!(cost, c, "auto {cost}, bottom-up {c}");
+}

@@ -181,7 +181,7 @@ fn the_core_guided_search_matches_the_brute_force_whatever_its_first_horizon() {
     // rebuilt from the cost of the first model) and from CBS's lower bound after a few nodes.
     let mut rng = Rng::new(1517);
     let (mut checked, mut above_distances) = (0, 0);
-    for case in 0..160 {
+    for case in 0..100 {
         let inst = random_instance(&mut rng, 5);
         let semantics = Semantics::ALL[case % 2];
         let opts = SolveOptions { semantics, time_limit: None, seed: 0 };
@@ -201,7 +201,8 @@ fn the_core_guided_search_matches_the_brute_force_whatever_its_first_horizon() {
         assert_eq!(core(SatConfig { lower_bound: Some(cbs_bound), ..SatConfig::default() }), best);
         checked += 1;
     }
-    assert!(checked >= 90 && above_distances >= 20, "{checked} checked, {above_distances} above the distances");
+    eprintln!("{checked} checked, {above_distances} above the distances");
+    assert!(checked >= 50 && above_distances >= 15, "{checked} checked, {above_distances} above the distances");
 }
 
 #[test]

@@ -4,7 +4,8 @@
 //! both solve, their costs compared (both are optimal, so they must be equal).
 //!
 //! `cargo run --release -p ozomapf-solve --example bench_dense -- [--count 200] [--seed 1]
-//!  [--time-limit 10] [--solvers sat,sat-bottom-up,cbs,auto] [--rows]`
+//!  [--time-limit 10] [--solvers sat,sat-bottom-up,cbs,auto] [--rows]` (`auto:N`: `auto` with CBS's
+//!  budget before SAT set to N nodes)
 //!
 //! Prints a summary per solver and semantics (solved, median and largest time of the solved, and
 //! the median over all instances with an unsolved one counted at the limit) and, with `--rows`,
@@ -39,7 +40,14 @@ fn run_one(solver: &str, inst: &Instance, semantics: Semantics, limit: Duration)
         }
         "cbs" => ozomapf_solve::solve(inst, &opts),
         "auto" => ozomapf_solve::auto::solve(inst, &opts, &ozomapf_solve::CbsConfig::default()),
-        other => return Err(format!("unknown solver '{other}' (expected sat, sat-bottom-up, cbs or auto)")),
+        other => match other.strip_prefix("auto:").and_then(|n| n.parse().ok()) {
+            Some(nodes) => {
+                ozomapf_solve::auto::solve_with_budget(inst, &opts, &ozomapf_solve::CbsConfig::default(), nodes)
+            }
+            None => {
+                return Err(format!("unknown solver '{other}' (expected sat, sat-bottom-up, cbs, auto or auto:NODES)"))
+            }
+        },
     };
     let t = started.elapsed().as_secs_f64();
     match out {

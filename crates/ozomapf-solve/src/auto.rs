@@ -70,10 +70,14 @@ pub fn cbs_nodes(instance: &Instance) -> u64 {
 /// Solves as [`choose`] says (CBS with `config`; MDD-SAT with its memory budget and what is left
 /// of the time limit). The plan's solver name says which one answered.
 pub fn solve(instance: &Instance, opts: &SolveOptions, config: &CbsConfig) -> SolveOutcome {
+    solve_with_budget(instance, opts, config, cbs_nodes(instance))
+}
+
+/// [`solve`] with CBS's budget before MDD-SAT given (`nodes`; the benchmark's probes of the rule).
+pub fn solve_with_budget(instance: &Instance, opts: &SolveOptions, config: &CbsConfig, nodes: u64) -> SolveOutcome {
     match choose(instance, config) {
         Choice::CbsThenSat => {
             let started = Instant::now();
-            let nodes = cbs_nodes(instance);
             let first = CbsConfig { node_limit: Some(nodes), ..*config };
             let cbs = crate::solve_with(instance, opts, &first);
             let SolveOutcome::NoPlan { reason: NoPlanReason::TimeLimit { .. }, stats: cbs_stats } = cbs else {

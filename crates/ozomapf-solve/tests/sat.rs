@@ -215,13 +215,14 @@ fn the_core_guided_search_reports_its_bound_at_the_call_budget() {
         Agent { name: "b".into(), start: Cell::new(2, 0), goal: Cell::new(0, 0) },
     ];
     let inst = Instance { title: "swap".into(), grid, agents };
+    let sum_of_distances = optimal_sum_of_distances(&inst);
     for semantics in Semantics::ALL {
         let opts = SolveOptions { semantics, ..SolveOptions::default() };
         let out = solve_core_guided(&inst, &opts, &bounded(12));
         let SolveOutcome::NoPlan { reason: NoPlanReason::TimeLimit { lower_bound }, stats } = out else {
             panic!("{out:?}")
         };
-        assert!(lower_bound > 4, "some bound above the distances proven: {lower_bound}");
+        assert!(lower_bound > sum_of_distances, "no bound above the distances ({sum_of_distances}) proven");
         assert!(stats.expanded >= 12, "{}", stats.expanded);
     }
     let config = SatConfig { memory_limit_mib: Some(0), ..SatConfig::default() };

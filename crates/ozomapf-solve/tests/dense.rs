@@ -13,8 +13,8 @@ use ozomapf_solve::{CbsConfig, SolveOptions, SolveOutcome};
 fn the_dense_family_is_solved_optimally_by_sat_against_brute_force_and_cbs() {
     let family = dense_instances(1, 200);
     let (mut solved, mut by_brute_force, mut by_cbs) = (0, 0, 0);
-    // A bound budget keeps the debug build's run short (the benchmark solves all of them).
-    let sat_config = SatConfig { bound_limit: Some(6), ..SatConfig::default() };
+    // A budget of SAT calls keeps the run short (the benchmark solves all of them).
+    let sat_config = SatConfig { bound_limit: Some(40), ..SatConfig::default() };
     let cbs_config = CbsConfig { node_limit: Some(300), ..CbsConfig::default() };
     for (n, inst) in family.iter().enumerate().filter(|(n, _)| n % 3 == 0) {
         let semantics = Semantics::ALL[n % 2];
@@ -38,9 +38,8 @@ fn the_dense_family_is_solved_optimally_by_sat_against_brute_force_and_cbs() {
             assert_eq!(cost, c, "{} {semantics}: cbs {c}, sat {cost}", inst.title);
             by_cbs += 1;
         }
-        let small = inst.grid.num_free() <= ozomapf_solve::auto::SAT_MAX_FREE_TILES;
-        let expected = if small { Choice::CbsThenSat } else { Choice::Cbs };
-        assert_eq!(choose(inst, &CbsConfig::default()), expected, "{}", inst.title);
+        // Every map of the family has at most 64 free tiles, and 3 or more agents.
+        assert_eq!(choose(inst, &CbsConfig::default()), Choice::CbsThenSat, "{}", inst.title);
     }
     eprintln!("{solved} solved, {by_brute_force} against the brute force, {by_cbs} against CBS");
     assert!(solved >= 40 && by_brute_force >= 6 && by_cbs >= 30, "{solved} / {by_brute_force} / {by_cbs}");
@@ -54,11 +53,39 @@ fn auto_picks_cbs_for_large_maps_and_other_objectives() {
     let robust = CbsConfig { k_robust: 1, ..CbsConfig::default() };
     assert_eq!(choose(inst, &robust), Choice::Cbs);
     let mut large = inst.clone();
-    large.grid = ozomapf_core::Grid::open(11, 10);
+    large.grid = ozomapf_core::Grid::open(9, 8);
     assert_eq!(choose(&large, &CbsConfig::default()), Choice::Cbs);
     let opts = SolveOptions::default();
     let SolveOutcome::Solved { plan, .. } = ozomapf_solve::auto::solve(&large, &opts, &CbsConfig::default()) else {
-        panic!("open 11x10")
+        panic!("open 9x8")
     };
     assert_eq!(plan.solver.expect("info").name, "cbs");
+}
+
+#[test]
+fn auto_hands_a_stalled_cbs_over_to_the_core_guided_search_and_keeps_the_optimum() {
+    // dense-1-040 (6x6, 7 agents, standard): CBS does not finish within its 1,000 nodes, so the
+    // core-guided search answers; its cost must equal the bottom-up search's (which shares only
+    // the formula: a global bound refuted one at a time instead of cores) and lie at or above the
+    // bound CBS proved.
+    let inst = dense_instances(1, 41).pop().expect("41 instances");
+    assert!(inst.title.starts_with("dense-1-040"), "{}", inst.title);
+    let semantics = Semantics::Standard;
+    let opts = SolveOptions { semantics, time_limit: None, seed: 0 };
+    let first = CbsConfig { node_limit: Some(ozomapf_solve::auto::cbs_nodes(&inst)), ..CbsConfig::default() };
+    let SolveOutcome::NoPlan { stats: cbs, .. } = ozomapf_solve::solve_with(&inst, &opts, &first) else {
+        panic!("CBS finished within its budget: the hand-over is not exercised")
+    };
+    let SolveOutcome::Solved { plan, cost, .. } = ozomapf_solve::auto::solve(&inst, &opts, &CbsConfig::default())
+    else {
+        panic!("auto found no plan")
+    };
+    assert_eq!(plan.solver.as_ref().expect("info").name, "sat");
+    let costs = validate(&inst, &plan, semantics).unwrap_or_else(|v| panic!("auto's plan: {v}"));
+    assert_eq!(costs.sum_of_costs, cost);
+    assert!(cost >= cbs.lower_bound, "{cost} below CBS's bound {}", cbs.lower_bound);
+    let bottom_up = SatConfig { core_guided: false, ..SatConfig::default() };
+    let SolveOutcome::Solved { plan, cost: c, .. } = solve(&inst, &opts, &bottom_up) else { panic!("bottom-up") };
+    validate(&inst, &plan, semantics).unwrap_or_else(|v| panic!("bottom-up plan: {v}"));
+    assert_eq!(cost, c, "auto {cost}, bottom-up {c}");
 }

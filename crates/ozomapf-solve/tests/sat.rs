@@ -150,12 +150,7 @@ fn a_lower_bound_proven_elsewhere_starts_the_bounds_there_and_keeps_the_optimum(
         let SolveOutcome::Solved { stats, .. } = &at_optimum else { unreachable!("checked") };
         assert_eq!(stats.expanded, 1, "one bound asked: {semantics} {inst:?}");
         assert_eq!(check(&inst, semantics, &solve(&inst, &opts, &with(0))), best, "{semantics} {inst:?}");
-        let cbs = ozomapf_solve::CbsConfig { node_limit: Some(3), ..ozomapf_solve::CbsConfig::default() };
-        let cbs_bound = match ozomapf_solve::solve_with(&inst, &opts, &cbs) {
-            SolveOutcome::NoPlan { reason: NoPlanReason::TimeLimit { lower_bound }, .. } => lower_bound,
-            SolveOutcome::Solved { cost, .. } => cost,
-            other => panic!("{semantics} {inst:?}: {other:?}"),
-        };
+        let cbs_bound = cbs_bound_after_3_nodes(&inst, &opts);
         assert!(cbs_bound <= best, "CBS's bound {cbs_bound} above the optimum {best}");
         let sum_of_distances = optimal_sum_of_distances(&inst);
         raised += usize::from(cbs_bound > sum_of_distances);
@@ -164,6 +159,17 @@ fn a_lower_bound_proven_elsewhere_starts_the_bounds_there_and_keeps_the_optimum(
     }
     eprintln!("{checked} checked, {raised} raised");
     assert!(checked >= 45 && raised >= 5, "{checked} checked, {raised} with CBS's bound above the distances");
+}
+
+/// CBS's lower bound after 3 constraint-tree nodes (its cost if it solves within them), as
+/// `auto` hands one to SAT.
+fn cbs_bound_after_3_nodes(inst: &Instance, opts: &SolveOptions) -> u64 {
+    let cbs = ozomapf_solve::CbsConfig { node_limit: Some(3), ..ozomapf_solve::CbsConfig::default() };
+    match ozomapf_solve::solve_with(inst, opts, &cbs) {
+        SolveOutcome::NoPlan { reason: NoPlanReason::TimeLimit { lower_bound }, .. } => lower_bound,
+        SolveOutcome::Solved { cost, .. } => cost,
+        other => panic!("{} {inst:?}: {other:?}", opts.semantics),
+    }
 }
 
 /// The sum of the agents' distances (the bound SAT starts at without one given).
@@ -192,12 +198,7 @@ fn the_core_guided_search_matches_the_brute_force_whatever_its_first_horizon() {
         assert_eq!(core(SatConfig::default()), best, "{semantics} {inst:?}");
         let tight = SatConfig { upper_bound: Some(sum_of_distances), ..SatConfig::default() };
         assert_eq!(core(tight), best, "{semantics} {inst:?}");
-        let cbs = ozomapf_solve::CbsConfig { node_limit: Some(3), ..ozomapf_solve::CbsConfig::default() };
-        let cbs_bound = match ozomapf_solve::solve_with(&inst, &opts, &cbs) {
-            SolveOutcome::NoPlan { reason: NoPlanReason::TimeLimit { lower_bound }, .. } => lower_bound,
-            SolveOutcome::Solved { cost, .. } => cost,
-            other => panic!("{semantics} {inst:?}: {other:?}"),
-        };
+        let cbs_bound = cbs_bound_after_3_nodes(&inst, &opts);
         assert_eq!(core(SatConfig { lower_bound: Some(cbs_bound), ..SatConfig::default() }), best);
         checked += 1;
     }

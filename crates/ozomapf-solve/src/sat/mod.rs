@@ -119,6 +119,30 @@ impl Setup {
     }
 }
 
+/// What both searches start from: the clock, the deadline and the formula's memory budget.
+struct Run {
+    started: Instant,
+    deadline: Option<Instant>,
+    byte_limit: u64,
+}
+
+impl Run {
+    fn new(opts: &SolveOptions, config: &SatConfig) -> Run {
+        let started = Instant::now();
+        Run {
+            started,
+            deadline: opts.time_limit.map(|d| started + d),
+            byte_limit: config.memory_limit_mib.map_or(u64::MAX, |m| m << 20),
+        }
+    }
+
+    /// No plan, for `reason`, with the time spent.
+    fn no_plan(&self, mut stats: SolveStats, reason: NoPlanReason) -> SolveOutcome {
+        stats.time_s = self.started.elapsed().as_secs_f64();
+        SolveOutcome::NoPlan { reason, stats }
+    }
+}
+
 /// The outcome of a model of `enc`: its plan, validated by construction (solver `sat`).
 fn solved(
     instance: &Instance,
@@ -165,19 +189,15 @@ pub fn solve(instance: &Instance, opts: &SolveOptions, config: &SatConfig) -> So
 /// until the formula is satisfiable (`expanded` counts the bounds asked, `bound_limit` bounds
 /// them).
 pub fn solve_bottom_up(instance: &Instance, opts: &SolveOptions, config: &SatConfig) -> SolveOutcome {
-    let started = Instant::now();
-    let deadline = opts.time_limit.map(|d| started + d);
+    let run = Run::new(opts, config);
+    let (started, deadline, byte_limit) = (run.started, run.deadline, run.byte_limit);
     let mut stats = SolveStats::default();
-    let finish = |mut stats: SolveStats, reason: NoPlanReason| {
-        stats.time_s = started.elapsed().as_secs_f64();
-        SolveOutcome::NoPlan { reason, stats }
-    };
+    let finish = |stats: SolveStats, reason: NoPlanReason| run.no_plan(stats, reason);
     let setup = match Setup::new(instance) {
         Ok(s) => s,
         Err(reason) => return finish(stats, reason),
     };
     let problem = setup.problem(opts.semantics);
-    let byte_limit = config.memory_limit_mib.map_or(u64::MAX, |m| m << 20);
     let sum_of_distances = setup.sum_of_distances;
     // Every bound below a proven lower bound is unsatisfiable: start at it.
     let mut delta = config.lower_bound.map_or(0, |lb| lb.saturating_sub(sum_of_distances)) as u32;
@@ -228,19 +248,15 @@ pub fn solve_bottom_up(instance: &Instance, opts: &SolveOptions, config: &SatCon
 /// delays capped by the known cost: hardening). A horizon with no plan at all grows to its next
 /// stage.
 pub fn solve_core_guided(instance: &Instance, opts: &SolveOptions, config: &SatConfig) -> SolveOutcome {
-    let started = Instant::now();
-    let deadline = opts.time_limit.map(|d| started + d);
+    let run = Run::new(opts, config);
+    let (started, deadline, byte_limit) = (run.started, run.deadline, run.byte_limit);
     let mut stats = SolveStats::default();
-    let finish = |mut stats: SolveStats, reason: NoPlanReason| {
-        stats.time_s = started.elapsed().as_secs_f64();
-        SolveOutcome::NoPlan { reason, stats }
-    };
+    let finish = |stats: SolveStats, reason: NoPlanReason| run.no_plan(stats, reason);
     let setup = match Setup::new(instance) {
         Ok(s) => s,
         Err(reason) => return finish(stats, reason),
     };
     let problem = setup.problem(opts.semantics);
-    let byte_limit = config.memory_limit_mib.map_or(u64::MAX, |m| m << 20);
     let sum_of_distances = setup.sum_of_distances;
     let proven = config.lower_bound.unwrap_or(0).max(sum_of_distances);
     stats.lower_bound = proven;

@@ -234,7 +234,7 @@ def run_search(args: argparse.Namespace) -> int:
         f"ozomapf {ozomapf.__version__} strategy search {' '.join(specs)} --semantics {args.semantics} "
         f"--trials {args.trials} --runs {args.runs} --seed {args.seed} --noise {noise.label}"
     )
-    shown = result.confirmed.get(best.number, best)
+    shown = result.best_shown
     table = format_table(shown.evaluation.rows()) if shown.evaluation is not None else ""
     header = [
         made,

@@ -15,8 +15,7 @@ def best_text(result: SearchResult) -> str:
     """The text beside the plot: the chosen trial (:attr:`SearchResult.best`, the one the profile
     holds), its search count, its confirmation count and its table (the confirmation's where it
     was confirmed)."""
-    top = result.best
-    shown = result.confirmed.get(top.number, top)
+    top, shown = result.best, result.best_shown
     text = f"best: trial {top.number}, {top.successes}/{top.runs} in the search"
     if shown is not top:
         text += f",\n{shown.successes}/{shown.runs} confirmed on fresh seeds (below)"

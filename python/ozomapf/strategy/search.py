@@ -49,6 +49,13 @@ class SearchResult:
         number = max(self.confirmed, key=lambda n: (self.confirmed[n].rate, by_number[n].rate, -n))
         return by_number[number]
 
+    @property
+    def best_shown(self) -> TrialResult:
+        """What is shown of :attr:`best` (the profile's header, the plot): its confirmation runs
+        where it was confirmed, else its search runs."""
+        best = self.best
+        return self.confirmed.get(best.number, best)
+
 
 def confirm(
     result: SearchResult,

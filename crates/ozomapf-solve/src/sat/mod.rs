@@ -120,6 +120,7 @@ impl Setup {
 }
 
 /// What both searches start from: the clock, the deadline and the formula's memory budget.
+/// [`Run::start`] also checks the instance.
 struct Run {
     started: Instant,
     deadline: Option<Instant>,
@@ -127,12 +128,17 @@ struct Run {
 }
 
 impl Run {
-    fn new(opts: &SolveOptions, config: &SatConfig) -> Run {
+    /// Starts the clock and checks and measures the instance ([`Setup`]); no plan if it has none.
+    fn start(instance: &Instance, opts: &SolveOptions, config: &SatConfig) -> Result<(Run, Setup), Box<SolveOutcome>> {
         let started = Instant::now();
-        Run {
+        let run = Run {
             started,
             deadline: opts.time_limit.map(|d| started + d),
             byte_limit: config.memory_limit_mib.map_or(u64::MAX, |m| m << 20),
+        };
+        match Setup::new(instance) {
+            Ok(setup) => Ok((run, setup)),
+            Err(reason) => Err(Box::new(run.no_plan(SolveStats::default(), reason))),
         }
     }
 
@@ -189,14 +195,13 @@ pub fn solve(instance: &Instance, opts: &SolveOptions, config: &SatConfig) -> So
 /// until the formula is satisfiable (`expanded` counts the bounds asked, `bound_limit` bounds
 /// them).
 pub fn solve_bottom_up(instance: &Instance, opts: &SolveOptions, config: &SatConfig) -> SolveOutcome {
-    let run = Run::new(opts, config);
-    let (started, deadline, byte_limit) = (run.started, run.deadline, run.byte_limit);
-    let mut stats = SolveStats::default();
-    let finish = |stats: SolveStats, reason: NoPlanReason| run.no_plan(stats, reason);
-    let setup = match Setup::new(instance) {
-        Ok(s) => s,
-        Err(reason) => return finish(stats, reason),
+    let (run, setup) = match Run::start(instance, opts, config) {
+        Ok(started) => started,
+        Err(no_plan) => return *no_plan,
     };
+    let (started, deadline, byte_limit) = (run.started, run.deadline, run.byte_limit);
+    let finish = |stats: SolveStats, reason: NoPlanReason| run.no_plan(stats, reason);
+    let mut stats = SolveStats::default();
     let problem = setup.problem(opts.semantics);
     let sum_of_distances = setup.sum_of_distances;
     // Every bound below a proven lower bound is unsatisfiable: start at it.
@@ -248,14 +253,13 @@ pub fn solve_bottom_up(instance: &Instance, opts: &SolveOptions, config: &SatCon
 /// delays capped by the known cost: hardening). A horizon with no plan at all grows to its next
 /// stage.
 pub fn solve_core_guided(instance: &Instance, opts: &SolveOptions, config: &SatConfig) -> SolveOutcome {
-    let run = Run::new(opts, config);
-    let (started, deadline, byte_limit) = (run.started, run.deadline, run.byte_limit);
-    let mut stats = SolveStats::default();
-    let finish = |stats: SolveStats, reason: NoPlanReason| run.no_plan(stats, reason);
-    let setup = match Setup::new(instance) {
-        Ok(s) => s,
-        Err(reason) => return finish(stats, reason),
+    let (run, setup) = match Run::start(instance, opts, config) {
+        Ok(started) => started,
+        Err(no_plan) => return *no_plan,
     };
+    let (started, deadline, byte_limit) = (run.started, run.deadline, run.byte_limit);
+    let finish = |stats: SolveStats, reason: NoPlanReason| run.no_plan(stats, reason);
+    let mut stats = SolveStats::default();
     let problem = setup.problem(opts.semantics);
     let sum_of_distances = setup.sum_of_distances;
     let proven = config.lower_bound.unwrap_or(0).max(sum_of_distances);

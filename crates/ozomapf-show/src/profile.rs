@@ -240,6 +240,23 @@ impl Default for StartProfile {
     }
 }
 
+/// The closed loop's choices that depend on the display (docs/closed-loop.md, "The execution
+/// monitor").
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ClosedLoopProfile {
+    /// How much closer (plan time) than the plan's spacing a robot waiting for another to leave a
+    /// tile may come to it, measured between where the camera sees the two (0.2 s: about 6 mm at
+    /// the prototype's speed; the plan keeps a tile between them).
+    pub follow_slack_s: f64,
+}
+
+impl Default for ClosedLoopProfile {
+    fn default() -> Self {
+        ClosedLoopProfile { follow_slack_s: 0.2 }
+    }
+}
+
 /// A display profile. `Profile::default()` is the `prototype` preset.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -256,6 +273,7 @@ pub struct Profile {
     pub path: PathProfile,
     pub robot: RobotProfile,
     pub start: StartProfile,
+    pub closed_loop: ClosedLoopProfile,
 }
 
 impl Default for Profile {
@@ -271,6 +289,7 @@ impl Default for Profile {
             path: PathProfile::default(),
             robot: RobotProfile::default(),
             start: StartProfile::default(),
+            closed_loop: ClosedLoopProfile::default(),
         }
     }
 }
@@ -368,6 +387,7 @@ impl Profile {
             ("robot.speed_other_mm_s", self.robot.speed_other_mm_s),
             ("start.countdown_s", self.start.countdown_s),
             ("start.flash_s", self.start.flash_s),
+            ("closed_loop.follow_slack_s", self.closed_loop.follow_slack_s),
         ];
         for (key, v) in non_negative {
             if !(v.is_finite() && v >= 0.0) {
@@ -480,6 +500,9 @@ mod tests {
         let mut p = Profile::default();
         p.display.checker_mm = 1.0;
         assert_eq!(p.check().unwrap_err().0, "display.checker_mm");
+        let mut p = Profile::default();
+        p.closed_loop.follow_slack_s = -0.1;
+        assert_eq!(p.check().unwrap_err().0, "closed_loop.follow_slack_s");
         let mut p = Profile::default();
         p.robot.clearance_dt_s = 1e-9;
         assert_eq!(p.check().unwrap_err().0, "robot.clearance_dt_s");

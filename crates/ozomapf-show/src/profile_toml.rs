@@ -100,6 +100,11 @@ mod tests {
         assert_eq!(p.timing.trail_s, 1.5);
         assert_eq!(p.bars.per_tile, 2);
         assert_eq!(p.display.tile_mm, 52.0);
+        assert_eq!(p.closed_loop.follow_slack_s, 0.2);
+        let p = Profile::from_toml("[closed_loop]\nfollow_slack_s = 0.5\n", "p.toml").unwrap();
+        assert_eq!(p.closed_loop.follow_slack_s, 0.5);
+        let e = Profile::from_toml("[closed_loop]\nfollow_slack_s = -1\n", "p.toml").unwrap_err();
+        assert_eq!(e.line, Some(2));
     }
 
     #[test]

@@ -2,7 +2,7 @@
 ``python -m mypy.stubtest ozomapf._core``. Tiles are ``(x, y)``: x = column, y = row, origin
 top-left."""
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any, Protocol, final
 
 _XY = tuple[int, int]
@@ -48,6 +48,7 @@ __all__ = [
     "sample_show",
     "simulate_show",
     "simulate_show_closed_loop",
+    "simulate_show_closed_loop_source",
     "simulate_show_controlled",
     "solve",
     "solve_rotations",
@@ -280,12 +281,25 @@ def run_experiment_closed_loop(
     camera_source: str = "camera",
 ) -> str: ...
 
+_ObservationRow = tuple[int, float, float | None, float | None, float | None, bool]
+
+# closed_loop_source.rs (the closed loop's frames from Python: the full camera pipeline)
+def simulate_show_closed_loop_source(
+    show_json: str,
+    frame_fn: Callable[[float, list[tuple[float, float, float]], list[float]], Sequence[_ObservationRow]],
+    frame_rate_hz: float = 30.0,
+    latency_s: float = 0.0,
+    program_ozocode: str | None = None,
+    noise_toml: str | None = None,
+    seed: int = 0,
+    run_index: int = 0,
+    record_trace: bool = False,
+) -> str: ...
+
 @final
 class Monitor:
     def __new__(cls, show_json: str) -> Monitor: ...
-    def observe(
-        self, t_s: float, observations: Sequence[tuple[int, float, float | None, float | None, float | None, bool]]
-    ) -> str: ...
+    def observe(self, t_s: float, observations: Sequence[_ObservationRow]) -> str: ...
     def show_time(self, agent: int, t_s: float) -> float: ...
     def time_maps(self) -> str: ...
     def all_ended(self) -> bool: ...

@@ -25,7 +25,7 @@ fn camera(camera_toml: Option<&str>, source: &str) -> PyResult<CameraModel> {
     }
 }
 
-fn run_json(r: &ClosedLoopRun) -> serde_json::Value {
+pub fn run_json(r: &ClosedLoopRun) -> serde_json::Value {
     let mut v = serde_json::to_value(&r.result).unwrap_or_default();
     let maps = serde_json::to_value(&r.time_maps).unwrap_or_default();
     if let Some(trace) = v.get_mut("trace").and_then(|t| t.as_object_mut()) {
@@ -57,7 +57,7 @@ fn simulate_show_closed_loop(
 }
 
 /// The show, robot program, noise and monitor options both closed-loop entry points read.
-fn inputs(
+pub fn inputs(
     py: Python<'_>,
     show_json: &str,
     program_ozocode: Option<&str>,
@@ -131,23 +131,8 @@ impl PyMonitor {
 
     /// Takes one frame's observations `[(agent, t_s, x_mm, y_mm, heading_deg, visible), ...]`
     /// (a pose of `None`: not seen) and decides at wall time `t_s`: the holds as a JSON list.
-    #[allow(clippy::type_complexity)]
-    fn observe(
-        &mut self,
-        t_s: f64,
-        observations: Vec<(usize, f64, Option<f64>, Option<f64>, Option<f64>, bool)>,
-    ) -> PyResult<String> {
-        let frame: Vec<Observation> = observations
-            .into_iter()
-            .map(|(agent, t, x, y, h, visible)| Observation {
-                agent,
-                t_s: t,
-                x_mm: x.unwrap_or(f64::NAN),
-                y_mm: y.unwrap_or(f64::NAN),
-                heading_deg: h.unwrap_or(0.0),
-                visible: visible && x.is_some_and(f64::is_finite) && y.is_some_and(f64::is_finite),
-            })
-            .collect();
+    fn observe(&mut self, t_s: f64, observations: Vec<ObservationRow>) -> PyResult<String> {
+        let frame = observations_of(observations);
         serde_json::to_string(&self.inner.observe(t_s, &frame)).map_err(|e| value_error(e.to_string()))
     }
 
@@ -165,6 +150,23 @@ impl PyMonitor {
     fn all_ended(&self) -> bool {
         self.inner.all_ended()
     }
+}
+
+/// One frame's observations as Python gives them: `(agent, t_s, x_mm, y_mm, heading_deg,
+/// visible)`, a pose of `None` (or not finite) for a robot not seen.
+pub type ObservationRow = (usize, f64, Option<f64>, Option<f64>, Option<f64>, bool);
+
+pub fn observations_of(rows: Vec<ObservationRow>) -> Vec<Observation> {
+    rows.into_iter()
+        .map(|(agent, t, x, y, h, visible)| Observation {
+            agent,
+            t_s: t,
+            x_mm: x.unwrap_or(f64::NAN),
+            y_mm: y.unwrap_or(f64::NAN),
+            heading_deg: h.unwrap_or(0.0),
+            visible: visible && x.is_some_and(f64::is_finite) && y.is_some_and(f64::is_finite),
+        })
+        .collect()
 }
 
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {

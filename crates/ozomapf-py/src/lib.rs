@@ -11,6 +11,7 @@ use pyo3::prelude::*;
 static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
 
 pub mod closed_loop;
+pub mod closed_loop_source;
 pub mod controlled;
 pub mod desync;
 pub mod errors;
@@ -29,6 +30,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", ozomapf_core::VERSION)?;
     m.add("DEFAULT_MEMORY_LIMIT_MIB", ozomapf_solve::DEFAULT_MEMORY_LIMIT_MIB)?;
     closed_loop::register(m)?;
+    closed_loop_source::register(m)?;
     controlled::register(m)?;
     desync::register(m)?;
     errors::register(m)?;

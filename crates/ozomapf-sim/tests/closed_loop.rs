@@ -60,3 +60,41 @@ fn holds_stop_where_a_robot_can_stand() {
         }
     }
 }
+
+/// Robots seen on plan, each a little ahead of or behind its planned point along its path (as
+/// robots placed by hand stand): the monitor holds nobody for a dependency. A robot seen 0.5 mm past a point
+/// where its plan waits once counted as being at the end of that wait, and the robot waiting
+/// behind it was held (snake under m2u: robot 4 for 6 s at its start, its run then failed).
+#[test]
+fn robots_seen_on_plan_a_little_ahead_are_not_held() {
+    use ozomapf_show::primitive::piece_at;
+    use ozomapf_sim::closed_loop::{HoldReason, Monitor, MonitorParams, Observation};
+    for name in ["snake", "rotation", "swap", "ordering"] {
+        for semantics in Semantics::ALL {
+            let show = common::paper_show(name, semantics);
+            let mut monitor = Monitor::new(&show, MonitorParams::default());
+            let frames = (show.timeline.t_end_s * 30.0) as usize;
+            for f in 0..frames {
+                let t_s = f as f64 / 30.0;
+                let frame: Vec<Observation> = show
+                    .agents
+                    .iter()
+                    .enumerate()
+                    .map(|(i, a)| {
+                        let off_mm = if i % 2 == 0 { 0.5 } else { -0.5 };
+                        let s = (a.keyframes.p.eval(monitor.show_time(i, t_s)) + off_mm).clamp(a.s_min_mm, a.s_max_mm);
+                        let p = piece_at(&a.path, s).expect("on its path");
+                        let [x_mm, y_mm] = p.point_at(s);
+                        Observation { agent: i, t_s, x_mm, y_mm, heading_deg: p.heading_deg_at(s), visible: true }
+                    })
+                    .collect();
+                for h in monitor.observe(t_s, &frame) {
+                    assert!(
+                        !(h.held && matches!(h.reason, HoldReason::Dependency { .. })),
+                        "{name} {semantics}: at {t_s:.2} s {h:?}"
+                    );
+                }
+            }
+        }
+    }
+}

@@ -14,5 +14,7 @@ pub mod run;
 pub use adg::Adg;
 pub use holds::HoldClock;
 pub use monitor::{Hold, HoldReason, Monitor, MonitorParams};
-pub use pose_source::{CameraModel, ModelCamera, Observation};
-pub use run::{run_many_closed_loop, simulate_closed_loop, ClosedLoopOptions, ClosedLoopRun};
+pub use pose_source::{CameraModel, ModelCamera, Observation, PoseSource};
+pub use run::{
+    run_many_closed_loop, simulate_closed_loop, simulate_closed_loop_with, ClosedLoopOptions, ClosedLoopRun,
+};

@@ -6,12 +6,18 @@
 //!   the plan has earlier in a tile it moves into than the plan's gap between them, until that
 //!   robot has been seen to leave the tile (its body clear of the tile by `clear_mm`, or within
 //!   `arrive_mm` of its planned point in the next tile along its path); it may always come up
-//!   to the move's start: a robot follows another at the plan's spacing, and no robot is sent
-//!   into a tile before those it depends on have left it or keep their distance;
+//!   to the move's start: a robot follows another at the plan's spacing (less the show profile's
+//!   `closed_loop.follow_slack_s`), and no robot is sent into a tile before those it depends on
+//!   have left it or keep their distance; where the robot it waits for stands (held, not moving,
+//!   or lagging its segment), a cap that would stop this one on a curve is moved off it
+//!   (`off_curve`);
 //! - while the robot is within `lag_margin_mm` of its segment's tail (it lags and would lose its
 //!   line) and moving (it progressed in the last `still_s`), until it is `resume_margin_mm` ahead
 //!   of the tail again;
-//! - while the robot has not been seen for `stale_s` (the camera lost it).
+//! - while the robot has not been seen for `stale_s` (the camera lost it), for at most
+//!   `unseen_hold_max_s`: a robot the camera cannot find where it stands (never seen at its
+//!   start, or a marker it cannot read there) would otherwise never move again; it then runs on
+//!   its segment until it is seen, and whoever waits for it still waits to see it leave.
 //!
 //! A hold at a move's start is never placed where a U-turn code is shown, and is moved back from
 //! a curve to the straight before it where that deadlocks nobody ([`hold_times`]).
@@ -44,6 +50,8 @@ pub struct MonitorParams {
     pub resume_margin_mm: f64,
     /// A robot not seen for this long is held (and whoever waits for it waits on).
     pub stale_s: f64,
+    /// ... for at most this long in a row (then it runs on until it is seen again).
+    pub unseen_hold_max_s: f64,
     /// A robot held for lagging or not being seen runs on for at most this long until its head
     /// is on a straight piece.
     pub to_straight_s: f64,
@@ -60,6 +68,7 @@ impl Default for MonitorParams {
             lag_margin_mm: 6.0,
             resume_margin_mm: 12.0,
             stale_s: 0.2,
+            unseen_hold_max_s: 2.0,
             to_straight_s: 1.0,
             still_s: 0.6,
         }
@@ -123,6 +132,8 @@ pub struct Monitor {
     /// Per agent and plan step, the show time a robot waiting to make that move is held at
     /// ([`hold_times`]).
     hold_at: Vec<Vec<f64>>,
+    /// The show profile's `closed_loop.follow_slack_s`.
+    follow_slack_s: f64,
 }
 
 impl Monitor {
@@ -131,6 +142,7 @@ impl Monitor {
         let adg = Adg::of_show(show);
         Monitor {
             hold_at: hold_times(show, &adg),
+            follow_slack_s: show.profile.closed_loop.follow_slack_s,
             agents: show.agents.clone(),
             tile_mm: show.display.tile_mm,
             satisfied: adg.deps.iter().map(|d| vec![false; d.len()]).collect(),
@@ -200,8 +212,13 @@ impl Monitor {
                 // most the plan's gap ahead of the other's, and at the least it may come up to
                 // the move's (early) hold point.
                 let gap_s = (dep.step - dep.leave_step) as f64 * step_s;
-                let follow_s = tau + gap_s + FOLLOW_SLACK_S + self.progress_s(dep.on) - self.progress_s(j);
-                let hold_s = self.hold_at[j].get(dep.step).copied().unwrap_or(at_s).max(follow_s.min(at_s + step_s));
+                let follow_s = tau + gap_s + self.follow_slack_s + self.progress_s(dep.on) - self.progress_s(j);
+                let hold_at = self.hold_at[j].get(dep.step).copied().unwrap_or(at_s);
+                let c = hold_at.max(follow_s.min(at_s + step_s));
+                let stopped = self.clocks[dep.on].held()
+                    || t_s - self.tracks[dep.on].moved_s > LEADER_STILL_S
+                    || self.tracks[dep.on].behind;
+                let hold_s = if stopped { off_curve(&self.agents[j], tau, c, hold_at, at_s + step_s) } else { c };
                 if gate.as_ref().is_none_or(|(g, _)| hold_s < *g) {
                     gate = Some((hold_s, HoldReason::Dependency { on: dep.on, tile: dep.tile }));
                 }
@@ -209,6 +226,7 @@ impl Monitor {
             let a = &self.agents[j];
             let tr = &mut self.tracks[j];
             let fresh = tr.seen_s.is_some_and(|s| t_s - s <= self.params.stale_s);
+            let unseen_s = t_s - tr.seen_s.unwrap_or(0.0);
             let ahead_of_tail = tr.s_mm - a.keyframes.tail.eval(tau);
             // Holding a robot that does not move (it lost its line) would only stop the others.
             let moving = t_s - tr.moved_s <= self.params.still_s;
@@ -222,9 +240,9 @@ impl Monitor {
                 }
             }
             let soon = straight_after(a, tau, self.params.to_straight_s);
-            let (cap, reason) = if !fresh {
+            let (cap, reason) = if !fresh && unseen_s <= self.params.unseen_hold_max_s {
                 (soon, HoldReason::Unseen)
-            } else if tr.behind {
+            } else if fresh && tr.behind {
                 (soon, HoldReason::Behind)
             } else if let Some((g, r)) = gate.clone() {
                 (g, r)
@@ -253,10 +271,22 @@ impl Monitor {
         holds
     }
 
-    /// Where robot `i` was last seen, in plan time: when the plan has its point there.
+    /// Where robot `i` was last seen, in plan time: when the plan has its point there. Where the
+    /// plan stands still (a wait), or the robot stands within [`PROGRESS_MM`] of such a point,
+    /// any time of that stretch fits: the robot's own show time, clamped to it.
     fn progress_s(&self, i: usize) -> f64 {
         let p = &self.agents[i].keyframes.p;
-        p.first_reach(self.tracks[i].s_mm).unwrap_or_else(|| p.0.last().map_or(0.0, |k| k[0]))
+        let s = self.tracks[i].s_mm;
+        let end = p.0.last().map_or(0.0, |k| k[0]);
+        let lo = p.first_reach(s - PROGRESS_MM).unwrap_or(end);
+        let hi = p.departure(s + PROGRESS_MM).or_else(|| p.first_reach(s + PROGRESS_MM)).unwrap_or(end).max(lo);
+        let at = p.first_reach(s).unwrap_or(end).clamp(lo, hi);
+        let tau = self.clocks[i].show_s();
+        if hi - lo > 2.0 * PROGRESS_MM / PLAN_SPEED_MIN_MM_S {
+            tau.clamp(lo, hi)
+        } else {
+            at
+        }
     }
 
     /// Whether robot `i` has been seen out of `tile` after its visit that ends at plan step
@@ -313,9 +343,12 @@ impl Monitor {
     }
 }
 
-/// How far (plan time) a robot waiting for another to leave a tile may come closer to it than the
-/// plan has it (about 6 mm at the plan's speed; the plan keeps a tile between them).
-const FOLLOW_SLACK_S: f64 = 0.2;
+/// A robot waited for that has not progressed for this long, or whose show time is held, is taken
+/// to stand: a follower's cap is then moved off a curve ([`off_curve`]).
+const LEADER_STILL_S: f64 = 0.3;
+
+/// Below this speed along the path the plan counts as standing (a wait), for [`Monitor::progress_s`].
+const PLAN_SPEED_MIN_MM_S: f64 = 5.0;
 
 /// Progress along the path that counts as moving (above the camera's noise).
 const PROGRESS_MM: f64 = 3.0;
@@ -326,10 +359,18 @@ const PROGRESS_MM: f64 = 3.0;
 /// threshold after 7 mm: docs/twin.md, the wait-on-turn noise).
 pub const STRAIGHT_MM: f64 = 12.0;
 
-/// Whether the head at `s` stands on piece `i` of the path, a straight one (or the path's first
-/// piece), at least [`STRAIGHT_MM`] past its start.
+/// Whether the head at `s` stands on piece `i` of the path, a straight one, at least
+/// [`STRAIGHT_MM`] past the start of the run of straight pieces it belongs to (or on a run that
+/// starts the path).
 fn straight_piece(a: &AgentShow, i: usize, s: f64) -> bool {
-    a.path.get(i).is_some_and(|p| i == 0 || (!p.is_arc() && s - p.s0() >= STRAIGHT_MM))
+    if a.path.get(i).is_none_or(|p| i > 0 && p.is_arc()) {
+        return false;
+    }
+    let mut first = i;
+    while first > 0 && !a.path[first - 1].is_arc() {
+        first -= 1;
+    }
+    first == 0 || s - a.path[first].s0() >= STRAIGHT_MM
 }
 
 fn piece_index(a: &AgentShow, s: f64) -> usize {
@@ -364,6 +405,20 @@ pub fn straight_after(a: &AgentShow, tau: f64, within_s: f64) -> f64 {
     let long_straight = |p: &&ozomapf_show::primitive::Primitive| !p.is_arc() && p.s1() - p.s0() >= STRAIGHT_MM;
     let next = a.path.iter().skip(i + 1).find(long_straight).and_then(|p| head.first_reach(p.s0() + STRAIGHT_MM));
     next.filter(|t| *t >= tau && *t <= tau + within_s).unwrap_or(tau)
+}
+
+/// A follow cap `c` (at least the move's hold point `hold_s`, at most its end `end_s`) moved off a
+/// curve: back to the straight before it where the robot has not passed that yet (never before the
+/// hold point), else on to the next straight within the move; `c` where neither is possible.
+fn off_curve(a: &AgentShow, tau: f64, c: f64, hold_s: f64, end_s: f64) -> f64 {
+    let b = straight_before(a, c);
+    if b >= c - 1e-9 {
+        return c;
+    }
+    if b >= hold_s - 1e-9 && b >= tau - 1e-9 {
+        return b;
+    }
+    straight_after(a, c, (end_s - c).max(0.0))
 }
 
 /// Per agent and plan step, the show time at which a robot waiting for a dependency of that move

@@ -113,6 +113,32 @@ impl CameraModel {
     }
 }
 
+/// Where the closed loop's observations come from: a frame every `frame_dt_s`, decided on
+/// `latency_s` after it was taken. The twin's bulk runs use the error model ([`ModelCamera`]);
+/// the full pipeline (a camera's rendered frames through the tracker) is a source too (the
+/// binding's, docs/closed-loop.md).
+pub trait PoseSource {
+    /// The frame taken at `t_s` of the robots at `poses`, each robot's segment drawn at
+    /// `show_t_s[i]` (its show time).
+    fn frame(&mut self, t_s: f64, poses: &[Pose], show_t_s: &[f64]) -> Vec<Observation>;
+    fn latency_s(&self) -> f64;
+    fn frame_dt_s(&self) -> f64;
+}
+
+impl PoseSource for ModelCamera {
+    fn frame(&mut self, t_s: f64, poses: &[Pose], _show_t_s: &[f64]) -> Vec<Observation> {
+        ModelCamera::frame(self, t_s, poses)
+    }
+
+    fn latency_s(&self) -> f64 {
+        self.model.latency_s
+    }
+
+    fn frame_dt_s(&self) -> f64 {
+        self.model.frame_dt_s()
+    }
+}
+
 /// The simulated camera: the true poses through the error model, one seeded stream per robot.
 pub struct ModelCamera {
     pub model: CameraModel,

@@ -5,7 +5,7 @@
 //! robots where they are).
 
 use super::monitor::{Hold, Monitor, MonitorParams};
-use super::pose_source::{CameraModel, ModelCamera, Observation};
+use super::pose_source::{CameraModel, ModelCamera, Observation, PoseSource};
 use crate::controller::Controller;
 use crate::drive::Pose;
 use crate::noise::NoiseConfig;
@@ -46,9 +46,9 @@ pub struct ClosedLoopRun {
     pub last_holds: Vec<Hold>,
 }
 
-struct Loop {
+struct Loop<'s> {
     monitor: Monitor,
-    camera: ModelCamera,
+    camera: &'s mut dyn PoseSource,
     pending: VecDeque<(f64, Vec<Observation>)>,
     last_holds: Vec<Hold>,
     next_frame_s: f64,
@@ -58,7 +58,7 @@ struct Loop {
     t_end_s: f64,
 }
 
-impl<'a> RunHook<ShowWorld<'a>> for Loop {
+impl<'a> RunHook<ShowWorld<'a>> for Loop<'_> {
     fn stop_s(&self, _open_loop_stop_s: f64) -> f64 {
         self.timeout_factor.max(1.0) * self.t_end_s + self.settle_s
     }
@@ -67,18 +67,20 @@ impl<'a> RunHook<ShowWorld<'a>> for Loop {
         if t_s < 0.0 {
             return;
         }
+        // Each robot's show time now: what the camera sees drawn, and what the display draws. The
+        // monitor's decisions below take effect from the next step on (a time map never goes back).
+        let show_t: Vec<f64> = (0..state.ends.len()).map(|i| self.monitor.show_time(i, t_s)).collect();
         if t_s + 1e-9 >= self.next_frame_s {
-            let frame = self.camera.frame(t_s, poses);
-            self.pending.push_back((t_s + self.camera.model.latency_s, frame));
-            self.next_frame_s += self.camera.model.frame_dt_s();
+            let frame = self.camera.frame(t_s, poses, &show_t);
+            self.pending.push_back((t_s + self.camera.latency_s(), frame));
+            self.next_frame_s += self.camera.frame_dt_s();
         }
         while self.pending.front().is_some_and(|(due, _)| *due <= t_s + 1e-9) {
             if let Some((_, frame)) = self.pending.pop_front() {
                 self.last_holds = self.monitor.observe(t_s, &frame);
             }
         }
-        for i in 0..state.ends.len() {
-            let tau = self.monitor.show_time(i, t_s);
+        for (i, tau) in show_t.into_iter().enumerate() {
             world.set_agent_time(state, i, tau);
         }
         // The U-turn codes keep cycling while a held robot's code is shown after t_end_s.
@@ -94,7 +96,8 @@ impl<'a> RunHook<ShowWorld<'a>> for Loop {
     }
 }
 
-/// One closed-loop run of `show` with `program` on every robot.
+/// One closed-loop run of `show` with `program` on every robot, the camera's error model
+/// (`cl.camera`) its pose source.
 pub fn simulate_closed_loop(
     show: &Show,
     program: &Program,
@@ -102,13 +105,26 @@ pub fn simulate_closed_loop(
     opts: &SimOptions,
     cl: &ClosedLoopOptions,
 ) -> ClosedLoopRun {
+    let mut camera = ModelCamera::new(cl.camera.clone(), show.agents.len(), opts.seed, opts.run_index);
+    simulate_closed_loop_with(show, program, noise, opts, cl, &mut camera)
+}
+
+/// One closed-loop run with observations from `source` (`cl.camera` unused).
+pub fn simulate_closed_loop_with(
+    show: &Show,
+    program: &Program,
+    noise: &NoiseConfig,
+    opts: &SimOptions,
+    cl: &ClosedLoopOptions,
+    source: &mut dyn PoseSource,
+) -> ClosedLoopRun {
     let world = ShowWorld::new(show);
     let controllers: Vec<Box<dyn Controller>> =
         show.agents.iter().map(|_| Box::new(Interpreter::new(program)) as Box<dyn Controller>).collect();
     let monitor = Monitor::new(show, MonitorParams { radius_mm: opts.robot.radius_mm, ..cl.monitor.clone() });
     let mut hook = Loop {
         monitor,
-        camera: ModelCamera::new(cl.camera.clone(), show.agents.len(), opts.seed, opts.run_index),
+        camera: source,
         pending: VecDeque::new(),
         last_holds: Vec::new(),
         next_frame_s: 0.0,

@@ -4,6 +4,7 @@ against the twin's truth, and bad input."""
 
 from __future__ import annotations
 
+import itertools
 import json
 import math
 import re
@@ -18,6 +19,7 @@ import ozomapf
 from ozomapf.closed_loop import markers
 from ozomapf.closed_loop.calibrate import board_points
 from ozomapf.closed_loop.camera_model import Intrinsics, Pose, rotation
+from ozomapf.closed_loop.simcam import mapped_time
 from ozomapf.closed_loop.truth import Truth
 
 PX_PER_MM = 8.0
@@ -176,6 +178,44 @@ def test_show_track_on_a_simulated_video_follows_the_twin(cli, tmp_path) -> None
             errs.append(math.hypot(s["x_mm"] - x, s["y_mm"] - y))
     assert float(np.median(errs)) < 2.0
     assert max(errs) < 6.0
+
+
+def test_show_track_on_a_closed_loop_video_holds_as_the_twin_did(cli, tmp_path) -> None:
+    # A closed-loop twin run filmed by the simulated camera (each robot's segment at its own show
+    # time); ozomapf show --track on that video: the monitor, fed by the tracker, decides the holds
+    # the twin's own monitor decided, fed by its camera error model (here at the video's 30 fps,
+    # without latency or dropouts, the tracker's noise).
+    plan_path = tmp_path / "plan.json"
+    assert cli("solve", "ordering", "-o", plan_path).code == 0
+    loaded = ozomapf.read_plan(plan_path)
+    assert loaded.instance is not None and ozomapf.validate(loaded.instance, loaded.plan).ok
+    model = tmp_path / "model.toml"
+    model.write_text(
+        "pos_sigma_mm = 0.15\nheading_sigma_deg = 0.33\ndropout_rate = 0.0\nlatency_s = 0.0\nframe_rate_hz = 30.0\n"
+    )
+    video, truth_path, tracked = tmp_path / "run.mp4", tmp_path / "truth.json", tmp_path / "tracked.json"
+    r = cli(
+        "camera", "simulate", plan_path, "-o", video, "--closed-loop", "--error-model", model,
+        "--no-hand", "--fps", "30", "--until", "10", "--truth", truth_path,
+    )  # fmt: skip
+    assert r.code == 0, r.err
+    assert "301 frames at 30 fps" in r.err and "the run: success" in r.err
+    r = cli(
+        "show", plan_path, "--track", video, "--intrinsics", tmp_path / "run.camera.toml",
+        "--track-log", tracked, "--no-browser", "--port", "0",
+    )  # fmt: skip
+    assert r.code == 0, r.err
+    twin_maps = json.loads(truth_path.read_text())["trace"]["time_maps"]
+    live_maps = json.loads(tracked.read_text())["time_maps"]
+    assert len(twin_maps) == len(live_maps) == 3
+    held_s = []
+    for i, (tw, lv) in enumerate(zip(twin_maps, live_maps, strict=True)):
+        times = [k / 30 for k in range(301)]
+        gap = max(abs(mapped_time(tw, t) - mapped_time(lv, t)) for t in times)
+        assert gap < 0.1, (i, gap, tw, lv)
+        held_s.append(sum(t1 - t0 for (t0, a), (t1, b) in itertools.pairwise(tw) if a == b and t1 <= 10.0))
+    # Not a run without holds: robot 2 waits more than a second for robot 1 (twin: 1.6 s).
+    assert max(held_s) > 1.0, held_s
 
 
 def test_show_track_bad_input(cli, tmp_path) -> None:

@@ -134,7 +134,19 @@ def _simulated_run(args: argparse.Namespace) -> tuple[Any, Any]:
     compiled = load_and_compile(args)
     try:
         noise = twin.resolve_noise(args.noise)
-        result = twin.simulate(compiled.show_json, noise=noise, seed=args.seed, run_index=args.run_index, trace=True)
+        if args.closed_loop:
+            from ozomapf.twin import closed_loop
+
+            camera = closed_loop.resolve_camera(args.error_model)
+            result = closed_loop.simulate_closed_loop(
+                compiled.show_json, noise=noise, seed=args.seed, run_index=args.run_index, trace=True, camera=camera
+            )
+        else:
+            if args.error_model is not None:
+                raise CliError("--error-model needs --closed-loop")
+            result = twin.simulate(
+                compiled.show_json, noise=noise, seed=args.seed, run_index=args.run_index, trace=True
+            )
     except (twin.TwinUnavailable, ValueError) as e:
         raise CliError(f"simulation: {e}") from None
     return compiled, result
@@ -153,7 +165,7 @@ def run_simulate_camera(args: argparse.Namespace) -> int:
     spec = _sim_spec(args)
     compiled, result = _simulated_run(args)
     truth = Truth.from_trace(result.trace)
-    cam = SimCamera(compiled.show_json, truth, spec)
+    cam = SimCamera(compiled.show_json, truth, spec, time_maps=result.trace.get("time_maps"))
     fourcc = cv2.VideoWriter.fourcc(*("mp4v" if out.suffix.lower() == ".mp4" else "MJPG"))
     writer = cv2.VideoWriter(str(out), fourcc, spec.fps, (spec.width_px, spec.height_px))
     if not writer.isOpened():
@@ -372,7 +384,10 @@ def run_show_tracked(compiled: Any, args: argparse.Namespace) -> int:
         f"{sum(watch.placed)} of {len(names)} robots seen placed on their start tiles before the start"
     )
     if args.track_log is not None:
-        write_output(args.track_log, json.dumps(loop.trajectories.to_json(), separators=(",", ":")) + "\n")
+        doc = loop.trajectories.to_json()
+        if monitor is not None:
+            doc["time_maps"] = monitor.time_maps()  # the monitor's holds (docs/closed-loop.md)
+        write_output(args.track_log, json.dumps(doc, separators=(",", ":")) + "\n")
     return EXIT_OK
 
 
@@ -456,6 +471,17 @@ def register(subparsers: Any) -> None:
     c.add_argument("--until", type=positive_float, metavar="T", help="stop at plan time T (default: the run's end)")
     c.add_argument("--truth", metavar="FILE", help="also write the twin's trace (the truth) as JSON")
     c.add_argument("--intrinsics-out", metavar="FILE", help="where the intrinsics go (default NAME.camera.toml)")
+    c.add_argument(
+        "--closed-loop",
+        action="store_true",
+        help="film a closed-loop run: the twin's monitor holds the segments (drawn at each robot's own show "
+        "time) by what its camera's error model sees",
+    )
+    c.add_argument(
+        "--error-model",
+        metavar="ideal|FILE.toml",
+        help="with --closed-loop: the twin's camera error model (default: the default error model)",
+    )
     c.set_defaults(run=run_simulate_camera)
 
     c = add_command(

@@ -503,11 +503,12 @@ def _strip_semantics(name: str) -> tuple[str, str]:
 
 @dataclass
 class RecordedPlan:
-    """The plan a physical run is recorded under: its name, digest and robots."""
+    """The plan a physical run is recorded under: its name, digest, robots and show (JSON)."""
 
     name: str
     digest: str | None
     robots: list[str]
+    show_json: str | None = None
 
 
 def resolve_plan_name(text: str, args: argparse.Namespace) -> RecordedPlan:
@@ -525,8 +526,9 @@ def resolve_plan_name(text: str, args: argparse.Namespace) -> RecordedPlan:
             loaded = load_with_plan(args, None, text)
             assert loaded.plan is not None
             sem = args.semantics or loaded.plan.semantics or "standard"
-            digest, names = show_facts(compile_plan(loaded.instance, loaded.plan, sem, allow_invalid=True))
-            return RecordedPlan(plan_name(_instance_base(text, loaded.instance), sem), digest, names)
+            show = compile_plan(loaded.instance, loaded.plan, sem, allow_invalid=True)
+            digest, names = show_facts(show)
+            return RecordedPlan(plan_name(_instance_base(text, loaded.instance), sem), digest, names, show)
         return _solved_name(text, args.semantics or "standard", args)
     base, sem = _strip_semantics(text)
     if base in ozomapf.builtin_names() or Path(base).is_file():
@@ -555,7 +557,7 @@ def _show_plan(text: str, doc: dict[str, Any]) -> RecordedPlan:
     names = [str(a.get("name", i)) if isinstance(a, dict) else str(i) for i, a in enumerate(agents)]
     digest = p.get("digest")
     name = plan_name(str(p.get("title") or Path(text).stem), str(p.get("semantics", "standard")))
-    return RecordedPlan(name, digest if isinstance(digest, str) else None, names)
+    return RecordedPlan(name, digest if isinstance(digest, str) else None, names, json.dumps(doc))
 
 
 def _solved_name(spec: str, semantics: str, args: argparse.Namespace) -> RecordedPlan:
@@ -576,8 +578,9 @@ def _solved_name(spec: str, semantics: str, args: argparse.Namespace) -> Recorde
             base = plan_name(_instance_base(spec, instance), "standard")
             note(f"{name} is the same plan as {base}: recorded as {base}")
             name, semantics = base, "standard"
-    digest, _ = show_facts(compile_plan(instance, result.plan, semantics))
-    return RecordedPlan(name, digest, robots)
+    show = compile_plan(instance, result.plan, semantics)
+    digest, _ = show_facts(show)
+    return RecordedPlan(name, digest, robots, show)
 
 
 def run_record(args: argparse.Namespace) -> int:
@@ -628,7 +631,13 @@ def _store_record(args: argparse.Namespace, resolved: RecordedPlan, log: runlog.
         raise CliError(f"--{str(e).replace('_', '-')}") from None
     rid = log.add(record)
     if args.tracked_doc is not None:
-        log.add_tracked(rid, args.tracked_doc)
+        doc = dict(args.tracked_doc)
+        if resolved.show_json is not None:
+            from ozomapf.closed_loop import off_path
+
+            doc["off_path"] = off_path.off_path(json.loads(resolved.show_json), doc)
+            note(f"tracked: {off_path.summary(doc['off_path'])}")
+        log.add_tracked(rid, doc)
     runs = log.records(kind="physical", plan=name)
     row = runlog.tally(runs)[0]
     what = "success" if args.success else f"failure ({args.failure_class}, robot {args.robot or '?'})"
@@ -645,6 +654,7 @@ def run_report(args: argparse.Namespace) -> int:
         phys_records = log.records(kind="physical")
         phys = runlog.tally(phys_records)
         sim = runlog.tally(log.records(kind="simulated"))
+        tracked = _tracked_runs(log, phys_records) if args.kind != "simulated" else []
     rates = runlog.rates(phys_records)
     # With --json - stdout carries only the JSON: the table goes to stderr.
     table = sys.stderr if args.json == "-" else sys.stdout
@@ -659,6 +669,10 @@ def run_report(args: argparse.Namespace) -> int:
         for rate in rates:
             if rate.chances:
                 table.write(f"# physical: {rate.what}: {rate.events} of {rate.chances} ({rate.fraction():.1%})\n")
+        from ozomapf.closed_loop import off_path
+
+        for t in tracked:
+            table.write(f"# physical run {t['run_id']} ({t['plan']}), tracked: {off_path.summary(t['off_path'])}\n")
     for row in phys + sim:
         if len(row.extra.get("digests", [])) > 1:
             warn(f"{row.plan}: runs of {len(row.extra['digests'])} different plans under this name")
@@ -669,11 +683,26 @@ def run_report(args: argparse.Namespace) -> int:
             "ozomapf_version": ozomapf.__version__,
         }
         if args.kind in ("physical", "both"):
-            doc["physical"] = {"rows": [r.to_json() for r in phys], "rates": [r.to_json() for r in rates]}
+            doc["physical"] = {
+                "rows": [r.to_json() for r in phys],
+                "rates": [r.to_json() for r in rates],
+                "tracked": tracked,
+            }
         if args.kind in ("simulated", "both"):
             doc["simulated"] = {"rows": [r.to_json() for r in sim]}
         write_output(args.json, json.dumps(doc, indent=1) + "\n")
     return EXIT_OK
+
+
+def _tracked_runs(log: runlog.RunLog, records: list[runlog.RunRecord]) -> list[dict[str, Any]]:
+    """The physical runs stored with tracked trajectories: run id, plan, and how far each robot
+    was off its planned path (``off_path``, stored by ``record --tracked``)."""
+    out = []
+    for rec in records:
+        doc = log.tracked(rec.id) if rec.id is not None else None
+        if doc is not None and isinstance(doc.get("off_path"), list):
+            out.append({"run_id": rec.id, "plan": rec.plan, "off_path": doc["off_path"]})
+    return out
 
 
 # -- registration ---------------------------------------------------------------------------------

@@ -1,6 +1,6 @@
 """The live loop of ``ozomapf show MAP --track CAMERA``: frames from OpenCV's capture (a device
 index, a video file or a stream URL), the tracker, the execution monitor (when this build has
-one: ``ozomapf._core.Monitor(show_json)``, :class:`MonitorLink`; docs/closed-loop.md), and
+one: ``ozomapf.twin.closed_loop.Monitor``, over ``ozomapf._core.Monitor``; docs/closed-loop.md), and
 the page told through the server's events (``poses``, ``holds``), and, before the run, the
 robots seen on their start tiles checked on the readiness list (``placement.py``).
 
@@ -21,6 +21,8 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import numpy.typing as npt
+
+from ..twin.closed_loop import Monitor
 
 if TYPE_CHECKING:
     from .placement import PlacementWatch
@@ -71,25 +73,11 @@ class CaptureSource:
         self.capture.release()
 
 
-class MonitorLink:
-    """The execution monitor of one show (``ozomapf._core.Monitor(show_json)``), fed one frame's
-    observations at a time: ``observe(t_s, [(agent, t_s, x_mm, y_mm, heading_deg, visible)])``
-    answers the holds as JSON."""
-
-    def __init__(self, inner: Any) -> None:
-        self.inner = inner
-
-    def observe(self, t_s: float, obs: list[PoseObservation]) -> Any:
-        rows = [(o.agent, o.t_s, o.x_mm, o.y_mm, o.heading_deg, o.visible) for o in obs]
-        return json.loads(self.inner.observe(t_s, rows))
-
-
-def find_monitor(show_json: str) -> MonitorLink | None:
+def find_monitor(show_json: str) -> Monitor | None:
     """The execution monitor of this build (``ozomapf._core.Monitor``), or None."""
     from .. import _core
 
-    cls = getattr(_core, "Monitor", None)
-    return None if cls is None else MonitorLink(cls(show_json))
+    return Monitor(show_json) if getattr(_core, "Monitor", None) is not None else None
 
 
 @dataclass
@@ -139,7 +127,7 @@ class LiveLoop:
         self,
         tracker: Tracker,
         names: list[str],
-        monitor: MonitorLink | None = None,
+        monitor: Monitor | None = None,
         publish: Callable[[str, Any], object] | None = None,
         placement: PlacementWatch | None = None,
     ) -> None:

@@ -26,6 +26,7 @@ import numpy.typing as npt
 from .. import _core
 from . import markers
 from .camera_model import Array, CameraFileError, Intrinsics, Pose, rotation
+from .off_path import piece_points
 from .truth import Truth
 
 Image = npt.NDArray[np.uint8]
@@ -96,9 +97,21 @@ def _bgr(rgb: list[int] | tuple[int, int, int]) -> tuple[int, int, int]:
 class SimCamera:
     """Renders frames of one show and one run's truth."""
 
-    def __init__(self, show_json: str, truth: Truth, spec: SimCameraSpec | None = None) -> None:
+    def __init__(
+        self,
+        show_json: str,
+        truth: Truth,
+        spec: SimCameraSpec | None = None,
+        time_maps: list[list[list[float]]] | None = None,
+    ) -> None:
+        """``time_maps``: a closed-loop run's per-robot time maps (``[[wall_t_s, show_t_s], ...]``,
+        docs/closed-loop.md): each robot's segment is drawn at its own show time, as the page does."""
         self.spec = spec or SimCameraSpec()
         self.show_json = show_json
+        self.time_maps = time_maps
+        #: Each robot's show time now, set from outside (the full pipeline, ``pipeline.py``);
+        #: when set it replaces ``time_maps``.
+        self.show_times: list[float] | None = None
         self.show = json.loads(show_json)
         self.truth = truth
         s = self.spec
@@ -207,6 +220,18 @@ class SimCamera:
     def display_layer(self, t_s: float) -> Image:
         """The display plane at plan time ``t_s``: the page's frame as the show's rule samples it."""
         frame = json.loads(_core.sample_show(self.show_json, t_s))
+        taus = self.show_times
+        if taus is None and self.time_maps is not None and t_s >= 0.0:
+            taus = [mapped_time(tm, t_s) for tm in self.time_maps]
+        if taus is not None:
+            # Each robot's segment at its own show time (one sample per distinct time).
+            samples: dict[float, list[dict[str, Any]]] = {}
+            agents = []
+            for i, tau in enumerate(round(x, 6) for x in taus):
+                if tau not in samples:
+                    samples[tau] = json.loads(_core.sample_show(self.show_json, tau))["agents"]
+                agents.append(samples[tau][i])
+            frame["agents"] = agents
         img = self.static.copy()
         if frame.get("flash"):
             self._rect(img, [0.0, 0.0, self.width_mm, self.height_mm], _bgr(frame["flash"]))
@@ -219,7 +244,7 @@ class SimCamera:
             for _, kind, it in sorted(items, key=lambda x: x[0]):
                 bgr = _bgr(it["rgb"])
                 if kind == "piece":
-                    pts = _piece_points(it)
+                    pts = piece_points(it)
                     for a, b in itertools.pairwise(pts):
                         self._band(img, a, b, line_mm, bgr)
                 elif kind == "bar":
@@ -367,6 +392,17 @@ class SimCamera:
             k += 1
 
 
+def mapped_time(time_map: list[list[float]], t_s: float) -> float:
+    """A time map's show time at wall time ``t_s`` (piecewise linear; before its first keyframe
+    ``t_s`` itself, after its last the last show time)."""
+    if not time_map or t_s <= time_map[0][0]:
+        return t_s
+    for (w0, s0), (w1, s1) in itertools.pairwise(time_map):
+        if t_s <= w1:
+            return s0 if w1 <= w0 else s0 + (s1 - s0) * (t_s - w0) / (w1 - w0)
+    return time_map[-1][1]
+
+
 @cache
 def _sticker_patch(agent: int) -> Image:
     """A robot's sticker at STICKER_PX_PER_MM: white, the marker centred, row 0 at its top."""
@@ -378,17 +414,3 @@ def _sticker_patch(agent: int) -> Image:
     o = (n - side) // 2
     patch[o : o + side, o : o + side] = big[..., None]
     return patch
-
-
-def _piece_points(piece: dict[str, Any]) -> list[Array]:
-    if piece["kind"] == "line":
-        return [np.array(piece["from"], float), np.array(piece["to"], float)]
-    c = np.array(piece["center"], float)
-    r = float(piece["radius_mm"])
-    a0, sweep = float(piece["start_deg"]), float(piece["sweep_deg"])
-    n = max(2, int(abs(sweep) / 4) + 2)
-    out = []
-    for i in range(n):
-        a = math.radians(a0 + sweep * i / (n - 1))
-        out.append(c + r * np.array([math.cos(a), math.sin(a)]))
-    return out

@@ -14,7 +14,7 @@ import time
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 from .binding import function
 from .experiment import ExperimentResult, PlanResult, default_threads
@@ -152,6 +152,31 @@ class Observation:
     visible: bool = True
 
 
+class ObservationLike(Protocol):
+    """What the monitor reads of an observation (:class:`Observation`, or the tracker's
+    ``PoseObservation``)."""
+
+    @property
+    def agent(self) -> int: ...
+    @property
+    def t_s(self) -> float: ...
+    @property
+    def x_mm(self) -> float: ...
+    @property
+    def y_mm(self) -> float: ...
+    @property
+    def heading_deg(self) -> float: ...
+    @property
+    def visible(self) -> bool: ...
+
+
+def observation_rows(
+    observations: Iterable[ObservationLike],
+) -> list[tuple[int, float, float | None, float | None, float | None, bool]]:
+    """Observations as the binding takes them: ``(agent, t_s, x_mm, y_mm, heading_deg, visible)``."""
+    return [(o.agent, o.t_s, o.x_mm, o.y_mm, o.heading_deg, o.visible) for o in observations]
+
+
 class Monitor:
     """The execution monitor of one show, for a live tracker: ``observe(t_s, observations)``
     after each frame returns every robot's hold (``agent``, ``show_t_s``, ``cap_s``, ``held``,
@@ -161,9 +186,8 @@ class Monitor:
     def __init__(self, show_json: str) -> None:
         self._inner = function("Monitor")(show_json)
 
-    def observe(self, t_s: float, observations: Iterable[Observation]) -> list[dict[str, Any]]:
-        rows = [(o.agent, o.t_s, o.x_mm, o.y_mm, o.heading_deg, o.visible) for o in observations]
-        holds: list[dict[str, Any]] = json.loads(self._inner.observe(t_s, rows))
+    def observe(self, t_s: float, observations: Iterable[ObservationLike]) -> list[dict[str, Any]]:
+        holds: list[dict[str, Any]] = json.loads(self._inner.observe(t_s, observation_rows(observations)))
         return holds
 
     def show_time(self, agent: int, t_s: float) -> float:

@@ -13,13 +13,18 @@ The oracles, none of which shares code with ozomapf's CBS:
   its plan is checked by mapfcheck.
 - ``brute-force``: ozomapf's joint-state brute force (crates/ozomapf-solve/src/brute_force.rs,
   written apart from CBS), where its state budget reaches.
+- ``boox``: the paper's own plans, stored in crates/ozomapf-core/data/paper-plans/. They come from
+  boOX 2-022's SMT-CBS++ (Surynek), the solver the paper's prototype ran, which was run once
+  outside the repository (that folder's README). boOX proves its plans optimal under its own cost,
+  which is this sum of costs plus one per agent (its log prints it). The test reads each plan with
+  a parser of its own, checks it with mapfcheck and takes its sum of costs.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-ORACLES = ("sic", "pymapf", "sat", "brute-force")
+ORACLES = ("sic", "pymapf", "sat", "brute-force", "boox")
 
 
 @dataclass(frozen=True)
@@ -33,14 +38,14 @@ class Optimum:
 
 
 OPTIMA = [
-    Optimum("10x2_6a_snake.ozomap", "standard", 84, ("sic", "pymapf", "sat")),
-    Optimum("10x2_6a_snake.ozomap", "m2u", 99, ("sat",)),
-    Optimum("8x3_6a_swap.ozomap", "standard", 49, ("pymapf", "sat")),
-    Optimum("8x3_6a_swap.ozomap", "m2u", 53, ("sat",)),
-    Optimum("5x3_3a_ordering.ozomap", "standard", 15, ("pymapf", "sat", "brute-force")),
-    Optimum("5x3_3a_ordering.ozomap", "m2u", 21, ("sat", "brute-force")),
-    Optimum("5x5_4a_rotation.ozomap", "standard", 32, ("sic", "pymapf", "sat", "brute-force")),
-    Optimum("5x5_4a_rotation.ozomap", "m2u", 32, ("sic", "sat", "brute-force")),
+    Optimum("10x2_6a_snake.ozomap", "standard", 84, ("sic", "pymapf", "sat", "boox")),
+    Optimum("10x2_6a_snake.ozomap", "m2u", 99, ("sat", "boox")),
+    Optimum("8x3_6a_swap.ozomap", "standard", 49, ("pymapf", "sat", "boox")),
+    Optimum("8x3_6a_swap.ozomap", "m2u", 53, ("sat", "boox")),
+    Optimum("5x3_3a_ordering.ozomap", "standard", 15, ("pymapf", "sat", "brute-force", "boox")),
+    Optimum("5x3_3a_ordering.ozomap", "m2u", 21, ("sat", "brute-force", "boox")),
+    Optimum("5x5_4a_rotation.ozomap", "standard", 32, ("sic", "pymapf", "sat", "brute-force", "boox")),
+    Optimum("5x5_4a_rotation.ozomap", "m2u", 32, ("sic", "sat", "brute-force", "boox")),
     Optimum("3x3_2a.ozomap", "standard", 5, ("pymapf", "sat", "brute-force")),
     Optimum("3x3_2a.ozomap", "m2u", 6, ("sat", "brute-force")),
     Optimum("empty-8-8.map", "standard", 46, ("sic", "pymapf"), scen="empty-8-8-even-1.scen", agents=8),

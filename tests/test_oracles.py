@@ -17,7 +17,7 @@ import oracle_sat
 import pymapf
 import pytest
 from conftest import DATA
-from optimal_costs import OPTIMA, ORACLES, Optimum, optimal_soc
+from optimal_costs import OPTIMA, ORACLES, SHORT_NAMES, Optimum, optimal_soc
 
 import ozomapf
 
@@ -53,11 +53,46 @@ def sat_soc(starts: list[Cell], goals: list[Cell], edges: Edges, semantics: str)
     return got.soc
 
 
+#: The paper's own plans (boOX SMT-CBS++), one per paper map and semantics.
+PAPER_PLANS = TESTS.parent / "crates" / "ozomapf-core" / "data" / "paper-plans"
+
+
+def read_boox(path: Path, starts: list[Cell], width: int) -> list[list[Cell]]:
+    """A boOX solution (``agent # from ---> to (step)`` lines, agents from 1, vertex ``y * W + x``) as
+    mapfcheck's steps: every agent's cell at t = 0, 1, ...; a move that does not start where its
+    agent stands is an error."""
+    moves: dict[int, list[tuple[int, int, int]]] = {}
+    for line in path.read_text().splitlines():
+        m = re.fullmatch(r"\s*(\d+)\s*#\s*(\d+)\s*--->\s*(\d+)\s*\((\d+)\)\s*", line)
+        if m:
+            a, u, v, t = map(int, m.groups())
+            moves.setdefault(t, []).append((a - 1, u, v))
+    assert moves, f"{path}: no moves"
+    steps = [list(starts)]
+    for t in range(max(moves) + 1):
+        now = list(steps[-1])
+        for a, u, v in moves.get(t, []):
+            assert now[a] == (u % width, u // width), f"{path}: agent {a + 1} is not at {u} at step {t}"
+            now[a] = (v % width, v // width)
+        steps.append(now)
+    return steps
+
+
+def boox_soc(o: Optimum, starts: list[Cell], goals: list[Cell], edges: Edges) -> int:
+    short = next(k for k, v in SHORT_NAMES.items() if v == o.instance)
+    width = int(o.instance.split("x")[0])
+    steps = read_boox(PAPER_PLANS / f"{short}-{o.semantics}.boox", starts, width)
+    verdict = mapfcheck.check(starts, goals, edges, steps, o.semantics)
+    assert verdict[0] == "ok", verdict
+    return int(verdict[1])
+
+
 def test_every_optimum_names_an_oracle_that_applies() -> None:
     for o in OPTIMA:
         assert o.oracles, f"{o.instance} {o.semantics}: {o.soc} has no oracle"
         assert set(o.oracles) <= set(ORACLES), o
         assert o.semantics == "standard" or "pymapf" not in o.oracles, f"pymapf is standard semantics only: {o}"
+        assert "boox" not in o.oracles or o.instance in SHORT_NAMES.values(), f"boOX plans are of the paper's maps: {o}"
     assert len({(o.instance, o.semantics, o.agents) for o in OPTIMA}) == len(OPTIMA)
 
 
@@ -72,6 +107,8 @@ def test_optimum_agrees_with_its_oracle(o: Optimum, oracle: str) -> None:
         got = pymapf_soc(starts, goals, edges)
     elif oracle == "sat":
         got = sat_soc(starts, goals, edges, o.semantics)
+    elif oracle == "boox":
+        got = boox_soc(o, starts, goals, edges)
     else:
         inst = ozomapf.load_instance(str(DATA / o.instance))
         got = ozomapf._core.optimal_cost_brute_force(inst, o.semantics, 3_000_000)

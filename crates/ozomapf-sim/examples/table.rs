@@ -1,6 +1,7 @@
 //! Table 4 on the twin, as `ozomapf experiment --preset paper --runs 32 --seed S` runs it, pooled
 //! over seeds: `cargo run --release -p ozomapf-sim --example table -- 0 1 2` (`PRESET` another
-//! display preset, `RUNS` the runs per seed, `DETAIL=1` every failure).
+//! display preset, `RUNS` the runs per seed, `DETAIL=1` every failure, `PLANS=paper` the paper's own
+//! plans, crates/ozomapf-core/data/paper-plans/, instead of ozomapf's, `NOISE=file.toml` another noise).
 use ozomapf_core::formats::builtin::builtin;
 use ozomapf_core::{Plan, Semantics};
 use ozomapf_program::{reflex, Color, SpeedTable};
@@ -13,14 +14,26 @@ fn main() {
     let runs: u64 = std::env::var("RUNS").ok().and_then(|r| r.parse().ok()).unwrap_or(32);
     let preset = std::env::var("PRESET").unwrap_or_else(|_| "paper".into());
     let profile = Profile::preset(&preset).expect("preset");
-    let noise = NoiseConfig::default_noise();
+    let noise = std::env::var("NOISE").map_or_else(
+        |_| NoiseConfig::default_noise(),
+        |p| NoiseConfig::from_toml(&std::fs::read_to_string(&p).expect("read"), &p).expect("noise"),
+    );
     let mut seen: Vec<Vec<ozomapf_core::AgentPath>> = Vec::new();
     for name in ["snake", "rotation", "swap", "ordering"] {
         for semantics in Semantics::ALL {
             let instance = builtin(name).expect("map");
-            let SolveOutcome::Solved { plan, .. } = solve(&instance, &SolveOptions { semantics, ..Default::default() })
-            else {
-                panic!("no plan")
+            let plan = if std::env::var("PLANS").is_ok_and(|p| p == "paper") {
+                let file =
+                    format!("{}/../ozomapf-core/data/paper-plans/{name}-{semantics}.boox", env!("CARGO_MANIFEST_DIR"));
+                let text = std::fs::read_to_string(&file).expect("a paper plan");
+                ozomapf_core::formats::read_plan(&text, &file, Some(&instance)).expect("boOX plan").plan
+            } else {
+                let SolveOutcome::Solved { plan, .. } =
+                    solve(&instance, &SolveOptions { semantics, ..Default::default() })
+                else {
+                    panic!("no plan")
+                };
+                plan
             };
             if seen.contains(&plan.paths) {
                 continue;

@@ -25,6 +25,41 @@ fn every_paper_map_succeeds_without_noise_in_both_semantics() {
     }
 }
 
+/// The paper's own plans (boOX's, which differ from ours on swap and ordering) on the `paper`
+/// preset: with noise off every one succeeds, and they are other plans than ours where the README
+/// of paper-plans says so.
+#[test]
+fn the_papers_own_plans_succeed_without_noise_on_the_paper_preset() {
+    let profile = Profile::preset("paper").expect("the paper preset");
+    let mut differ = Vec::new();
+    for name in PAPER_MAPS {
+        for semantics in Semantics::ALL {
+            let (instance, plan) = paper_own_plan(name, semantics);
+            // Compared without the waits at the goal that pad a plan to its makespan.
+            let trimmed = |p: &ozomapf_core::Plan| -> Vec<Vec<ozomapf_core::Cell>> {
+                p.paths
+                    .iter()
+                    .map(|a| {
+                        let mut a = a.cells.clone();
+                        while a.len() > 1 && a[a.len() - 1] == a[a.len() - 2] {
+                            a.pop();
+                        }
+                        a
+                    })
+                    .collect()
+            };
+            if trimmed(&plan) != trimmed(&solve_plan(&instance, semantics)) {
+                differ.push(format!("{name} {semantics}"));
+            }
+            let show = ozomapf_show::compile(&instance, &plan, &profile).expect("show");
+            let program = reflex_for(&show);
+            let r = simulate(&show, &program, &NoiseConfig::off(), &SimOptions::default());
+            assert_eq!(r.outcome, Outcome::Success, "{name} {semantics}");
+        }
+    }
+    assert_eq!(differ, ["swap standard", "swap m2u", "ordering standard", "ordering m2u"]);
+}
+
 #[test]
 fn a_wait_on_the_uturn_tile_succeeds_with_the_show_as_drawn() {
     // On ordering (m2u) robot a3 waits four steps on its U-turn tile and reaches the point during

@@ -34,6 +34,18 @@ pub fn paper_show_with(name: &str, semantics: Semantics, profile: &Profile) -> S
     solve_show(&instance, semantics, profile)
 }
 
+/// The paper's own plan of a paper map (boOX SMT-CBS++, crates/ozomapf-core/data/paper-plans/),
+/// read by the core's boOX reader and accepted by the validator.
+pub fn paper_own_plan(name: &str, semantics: Semantics) -> (Instance, Plan) {
+    let instance = builtin(name).expect("builtin map");
+    let file = format!("{}/../ozomapf-core/data/paper-plans/{name}-{semantics}.boox", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{file}: {e}"));
+    let plan = ozomapf_core::formats::read_plan(&text, &file, Some(&instance)).expect("a boOX plan").plan;
+    let plan = Plan { semantics: Some(semantics), ..plan };
+    validate(&instance, &plan, semantics).unwrap_or_else(|e| panic!("{file}: {e}"));
+    (instance, plan)
+}
+
 /// The shipped reflex program (waits for the red start flash).
 pub fn reflex_program() -> Program {
     reflex(&SpeedTable::default(), Some(Color::Red))

@@ -167,7 +167,8 @@ pub enum WaitTurn {
     /// A sharp corner through the tile centre: the robot stops on a straight piece.
     #[default]
     Corner,
-    /// The quarter arc, as on any turn tile (the prototype).
+    /// The quarter arc, as on any turn tile (the `paper` preset's; the prototype itself drew a chord
+    /// here, docs/twin.md, "The paper's own plans").
     Arc,
 }
 

@@ -11,7 +11,7 @@
 //! the median over all instances with an unsolved one counted at the limit) and, with `--rows`,
 //! one line per instance (title, free tiles, agents, semantics, time and cost per solver, or
 //! `>=B` with the lower bound B proven when unsolved).
-//! `ONLY=TEXT` keeps the instances whose title contains TEXT, `SEMANTICS=standard|m2u` one semantics.
+//! `ONLY=TEXT[,TEXT..]` keeps the instances whose title contains one of the TEXTs, `SEMANTICS=standard|m2u` one semantics.
 
 use ozomapf_core::{validate, Instance, Semantics};
 use ozomapf_solve::generate::dense::dense_instances;
@@ -94,7 +94,8 @@ fn run() -> Result<(), String> {
     let limit = Duration::from_secs_f64(limit_s);
     let mut family = dense_instances(seed, count);
     if let Ok(only) = std::env::var("ONLY") {
-        family.retain(|i| i.title.contains(&only));
+        let wanted: Vec<&str> = only.split(',').collect();
+        family.retain(|i| wanted.iter().any(|w| i.title.contains(w)));
     }
     let only_semantics = std::env::var("SEMANTICS").ok();
     for semantics in Semantics::ALL {

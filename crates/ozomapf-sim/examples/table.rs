@@ -23,10 +23,7 @@ fn main() {
         for semantics in Semantics::ALL {
             let instance = builtin(name).expect("map");
             let plan = if std::env::var("PLANS").is_ok_and(|p| p == "paper") {
-                let file =
-                    format!("{}/../ozomapf-core/data/paper-plans/{name}-{semantics}.boox", env!("CARGO_MANIFEST_DIR"));
-                let text = std::fs::read_to_string(&file).expect("a paper plan");
-                ozomapf_core::formats::read_plan(&text, &file, Some(&instance)).expect("boOX plan").plan
+                ozomapf_core::formats::builtin::paper_plan(name, semantics).expect("a paper plan")
             } else {
                 let SolveOutcome::Solved { plan, .. } =
                     solve(&instance, &SolveOptions { semantics, ..Default::default() })

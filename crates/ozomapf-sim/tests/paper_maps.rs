@@ -36,19 +36,10 @@ fn the_papers_own_plans_succeed_without_noise_on_the_paper_preset() {
         for semantics in Semantics::ALL {
             let (instance, plan) = paper_own_plan(name, semantics);
             // Compared without the waits at the goal that pad a plan to its makespan.
-            let trimmed = |p: &ozomapf_core::Plan| -> Vec<Vec<ozomapf_core::Cell>> {
-                p.paths
-                    .iter()
-                    .map(|a| {
-                        let mut a = a.cells.clone();
-                        while a.len() > 1 && a[a.len() - 1] == a[a.len() - 2] {
-                            a.pop();
-                        }
-                        a
-                    })
-                    .collect()
-            };
-            if trimmed(&plan) != trimmed(&solve_plan(&instance, semantics)) {
+            let (mut theirs, mut ours) = (plan.clone(), solve_plan(&instance, semantics));
+            theirs.trim();
+            ours.trim();
+            if theirs.paths.iter().map(|a| &a.cells).ne(ours.paths.iter().map(|a| &a.cells)) {
                 differ.push(format!("{name} {semantics}"));
             }
             let show = ozomapf_show::compile(&instance, &plan, &profile).expect("show");

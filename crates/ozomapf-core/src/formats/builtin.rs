@@ -3,10 +3,12 @@
 //! `swap`, `ordering`); the others are named by their file stems (`2x2_1a`, `6x3_4a_tunel`, ...).
 //! The five maps of the desynchronization study (`desync-grid`, `desync-tunnel`, `desync-race`,
 //! `desync-roundtunnel`, `desync-turtle`; native TOML in `data/desync/`, docs/desync.md) are built
-//! in too.
+//! in too. So are the paper's own plans of its four experiment maps ([`paper_plan`]).
 
-use super::{native, ozomap};
+use super::{boox, native, ozomap};
 use crate::instance::Instance;
+use crate::plan::Plan;
+use crate::semantics::Semantics;
 
 /// (short name, file stem, file text).
 const MAPS: &[(&str, &str, &str)] = &[
@@ -36,6 +38,29 @@ const DESYNC_MAPS: &[(&str, &str)] = &[
     ("desync-roundtunnel", include_str!("../../data/desync/roundtunnel.toml")),
     ("desync-turtle", include_str!("../../data/desync/turtle.toml")),
 ];
+
+/// (short name, semantics, boOX solution text): the paper's own plans (`data/paper-plans/`, its
+/// README says how they were made).
+const PAPER_PLANS: &[(&str, Semantics, &str)] = &[
+    ("snake", Semantics::Standard, include_str!("../../data/paper-plans/snake-standard.boox")),
+    ("snake", Semantics::M2u, include_str!("../../data/paper-plans/snake-m2u.boox")),
+    ("rotation", Semantics::Standard, include_str!("../../data/paper-plans/rotation-standard.boox")),
+    ("rotation", Semantics::M2u, include_str!("../../data/paper-plans/rotation-m2u.boox")),
+    ("swap", Semantics::Standard, include_str!("../../data/paper-plans/swap-standard.boox")),
+    ("swap", Semantics::M2u, include_str!("../../data/paper-plans/swap-m2u.boox")),
+    ("ordering", Semantics::Standard, include_str!("../../data/paper-plans/ordering-standard.boox")),
+    ("ordering", Semantics::M2u, include_str!("../../data/paper-plans/ordering-m2u.boox")),
+];
+
+/// The plan the paper ran on one of its four experiment maps (`snake`, `rotation`, `swap`,
+/// `ordering`) under `semantics`: boOX's SMT-CBS++ as the paper's prototype ran it, with the
+/// plan's semantics set. Not validated here.
+pub fn paper_plan(name: &str, semantics: Semantics) -> Option<Plan> {
+    let &(short, sem, text) = PAPER_PLANS.iter().find(|p| p.0 == name && p.1 == semantics)?;
+    let instance = builtin(short)?;
+    let plan = boox::read(text, &format!("paper-plans/{short}-{sem}.boox"), &instance).ok()?;
+    Some(Plan { semantics: Some(semantics), ..plan })
+}
 
 /// The names of the built-in instances: the paper's four experiment maps first, then the other
 /// prototype maps, then the desynchronization study's maps.

@@ -1,7 +1,7 @@
 //! Shared by the tests: the paper's maps solved and compiled, and the programs.
 #![allow(dead_code)]
 
-use ozomapf_core::formats::builtin::builtin;
+use ozomapf_core::formats::builtin::{builtin, paper_plan};
 use ozomapf_core::{validate, Instance, Plan, Semantics};
 use ozomapf_program::{constant_speed, reflex, Color, Program, SpeedTable};
 use ozomapf_show::{compile, Profile, Show};
@@ -34,15 +34,11 @@ pub fn paper_show_with(name: &str, semantics: Semantics, profile: &Profile) -> S
     solve_show(&instance, semantics, profile)
 }
 
-/// The paper's own plan of a paper map (boOX SMT-CBS++, crates/ozomapf-core/data/paper-plans/),
-/// read by the core's boOX reader and accepted by the validator.
+/// The paper's own plan of a paper map (`builtin::paper_plan`), accepted by the validator.
 pub fn paper_own_plan(name: &str, semantics: Semantics) -> (Instance, Plan) {
     let instance = builtin(name).expect("builtin map");
-    let file = format!("{}/../ozomapf-core/data/paper-plans/{name}-{semantics}.boox", env!("CARGO_MANIFEST_DIR"));
-    let text = std::fs::read_to_string(&file).unwrap_or_else(|e| panic!("{file}: {e}"));
-    let plan = ozomapf_core::formats::read_plan(&text, &file, Some(&instance)).expect("a boOX plan").plan;
-    let plan = Plan { semantics: Some(semantics), ..plan };
-    validate(&instance, &plan, semantics).unwrap_or_else(|e| panic!("{file}: {e}"));
+    let plan = paper_plan(name, semantics).expect("a paper plan");
+    validate(&instance, &plan, semantics).unwrap_or_else(|e| panic!("{name} {semantics}: {e}"));
     (instance, plan)
 }
 
